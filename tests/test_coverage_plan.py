@@ -30,16 +30,18 @@ def test_rectangle_is_flown_at_the_optimum() -> None:
     assert math.degrees(plan.direction) % 180 == pytest.approx(30, abs=1e-6)
 
 
-def test_l_with_hole_stays_out_and_beats_the_reference() -> None:
+def test_l_with_hole_stays_out_and_is_covered_by_tracks() -> None:
     area = Area(L_SHAPE, (L_HOLE,), 50, 20, 50)
     stats = measure(area, plan_area(area, "Meander").best)
     assert stats["inside_holes_m"] == 0.0
-    assert stats["track_count"] == 23
-    # Fields2Cover: 14 143.5 m, 310 m of it through the hole (BENCHMARKS.md).
-    assert stats["total_m"] <= 14_143.5
-    # With a 20 m turn radius the vehicle must turn short of the hole; the turns see most
-    # of that ground, not all of it (see the module doc of compiler.coverage.meander).
-    assert stats["covered_fraction"] > 0.998
+    # 23 lines' tracks and one wall pass on each side of the hole the tracks stop short of.
+    assert stats["track_count"] == 25
+    assert stats["track_covered_fraction"] > 0.99999
+    assert stats["covered_fraction"] > 0.99999
+    # Fields2Cover: 14 143.5 m, 310 m of it through the hole, and 15 784.5 m staying out
+    # (BENCHMARKS.md); the wall passes cost about 560 m over the 14 066 m of a plan that
+    # leaves 1.3 % of the area to the turns.
+    assert stats["total_m"] <= 14_700
 
 
 def test_l_with_hole_without_turn_radius_is_fully_covered() -> None:

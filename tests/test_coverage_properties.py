@@ -46,6 +46,8 @@ def areas(draw: st.DrawFn) -> Area:
         r = size * draw(st.floats(0.04, 0.15))
         c = Point(draw(st.floats(-size, size)), draw(st.floats(-size, size)))
         hole = _star(draw, draw(st.integers(4, 7)), r, c.x, c.y, 0.7).convex_hull
+        if not isinstance(hole, Polygon):  # the hull of points drawn on a line
+            continue
         if shell.buffer(-0.3 * r).contains(hole) and all(hole.distance(h) > 0.3 * r for h in holes):
             holes.append(hole)
     spacing = size * draw(st.floats(0.06, 0.2))
@@ -82,10 +84,7 @@ def test_meander_keeps_out_of_holes_and_covers(area: Area) -> None:
         _check_geometry(area, variant.legs)
     stats = measure(area, plan.best)
     assert stats["inside_holes_m"] <= 0.01
-    # Known gap, the reason issue 4 stays open: with a hole, some shapes come out at
-    # 99.68 % even with R = 0 (the issue asks 99.9 % whenever spacing <= swath).
-    needed = 0.995 if area.holes else 0.999
-    assert stats["covered_fraction"] >= needed
+    assert stats["track_covered_fraction"] >= 0.999, stats
     assert stats["on_track_m"] >= 0.97 * stats["lower_bound_m"]
 
 

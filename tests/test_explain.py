@@ -74,7 +74,7 @@ def test_popov_on_lauv_shows_provenance_and_totals(capsys: pytest.CaptureFixture
     assert "plan Meander at 50 m spacing" in out and "16 tracks" in out
     assert "length 10.01 km" in out
     assert "Totals on lauv" in out
-    assert "distance  45.26 km (incl. 4.61 km transit)" in out
+    assert "distance  45.27 km (incl. 4.61 km transit)" in out
     assert "of 14 h usable" in out  # 1400 Wh / 80 W less the 20 % reserve
     assert "Wh of 1,120 Wh usable" in out
     # lauv plans Meander on board only for rectangles: auvc says it generates the tracks.

@@ -23,10 +23,12 @@ In a frame turned so the tracks run along +x:
    needs room to turn (``Router.connect_sliding``).
 
 Coverage next to a forbidden zone: a vehicle with a turn radius must turn short of it, so
-the ground between a pulled-back track end and the zone is seen only by the turn (the
-payload stays on). Turns see most of it; a sliver in the corners between a track's end
-and the zone's edge stays unseen — about 0.1 % of the L-with-hole benchmark at a 20 m
-radius, none with a zero radius.
+the ground between a pulled-back track end and the zone would be seen only by the turn,
+which survey practice does not count. A *wall pass* (``compiler.coverage.walls``) follows
+the zone's outline half a swath out wherever tracks stop short of it, and is ordered and
+joined like a cell; track ends next to a zone are never pulled back (for a turn or a join)
+beyond most of the band that pass covers. On the L-with-hole benchmark this covers the
+whole area with tracks at about 4 % more path than leaving that ground to the turns.
 
 ``sweep_directions`` proposes track directions when the mission leaves it free: the hull
 edges (rotating calipers: the edge of minimum width needs the fewest tracks for a convex
@@ -44,15 +46,18 @@ import numpy as np
 import shapely
 from shapely.geometry import LineString, box
 
+from compiler.coverage import walls
 from compiler.coverage.bounds import convex_hull
 from compiler.coverage.geometry import TRACK, TURN, Area, Path, Variant, lines_of, polygons_of
 from compiler.coverage.routing import TOL, Router, Zones
-from compiler.coverage.turns import Pose, dubins_paths, u_turn_length
+from compiler.coverage.turns import Point, Pose, dubins_paths, u_turn_length
 
 CANDIDATE_EDGES = 24  # longest area edges whose directions are tried as sweep directions
 SLIVER_AREA = 0.02  # a strip's uncovered piece gets its own track above this (× spacing²)
 SLIVER_ROUNDS = 3
 EDGE_TOLERANCE = 0.01  # of a spacing: ground this close to a strip's edge is the neighbour's
+# A track end at a hole stays within this share of a spacing of it (its wall pass's band).
+WALL_SHARE = 0.85
 
 
 @dataclass(frozen=True, slots=True)
@@ -77,13 +82,15 @@ class Track:
 
 @dataclass(frozen=True)
 class Layout:
-    """A meander laid out in the turned frame: its cells and the router of that frame."""
+    """A meander laid out in the turned frame: its cells, its wall passes and the router
+    of that frame."""
 
     direction: float  # radians from +x (east) of the original frame
     area: Area  # turned so the tracks run along +x
     cells: tuple[tuple[Track, ...], ...]
     router: Router
     skip: int = 1  # largest skip-row step used (1: adjacent lines)
+    passes: tuple[tuple[Point, ...], ...] = ()  # wall passes (compiler.coverage.walls)
 
 
 def router_for(area: Area) -> Router:
@@ -181,7 +188,36 @@ def layout(area: Area, direction: float) -> Layout:
     simple = not turned.holes and free.area >= shapely.convex_hull(free).area * (1 - 1e-9)
     slivers = [] if simple else _slivers(turned, free, holes_edge, ys, tracks)
     cells = _cells(free, ys, tracks) + [(t,) for t in slivers]
-    return Layout(direction, turned, tuple(cells), router_for(turned))
+    router = router_for(turned)
+    passes = _wall_passes(turned, free, [t for row in tracks for t in row] + slivers, router)
+    return Layout(direction, turned, tuple(cells), router, passes=tuple(passes))
+
+
+def _wall_passes(
+    area: Area, free: object, tracks: list[Track], router: Router
+) -> list[tuple[Point, ...]]:
+    """Passes along the holes where track ends stop short of them (turn radius > 0): the
+    gap beside each such end is the ground of its strip between the end and the hole
+    (a sloping wall reaches further on one side of the line than on the other)."""
+    if area.radius <= 0 or not area.holes:
+        return []
+    w = area.spacing
+    pull = area.radius + area.clearance
+    reach = pull + w
+    near = shapely.union_all([h.buffer(pull + 1.0) for h in area.holes])
+    gaps = []
+    for t in tracks:
+        for at_hole, end, side in ((t.hole_a, t.a, -1), (t.hole_b, t.b, +1)):
+            if not at_hole:
+                continue
+            strip = walls.end_gap(t.y, end, end + side * reach, w)
+            if strip is None:
+                continue
+            tip = shapely.points(end, t.y)
+            for piece in polygons_of(shapely.intersection(free, strip)):
+                if piece.distance(tip) <= 10 * TOL:
+                    gaps.append(shapely.intersection(piece, near))
+    return walls.wall_passes(area, gaps, router)
 
 
 def _track(
@@ -413,14 +449,17 @@ def _build(
         pts = ((a, y), (b, y)) if dirs[i] > 0 else ((b, y), (a, y))
         legs.append(Path(TRACK, pts, b - a))
     first_t, last_t = cell[seq[0]], cell[seq[-1]]
-    slack_start = _slack(first_t, ends[seq[0]], entry=True, d=dirs[0], radius=area.radius)
-    slack_end = _slack(last_t, ends[seq[-1]], entry=False, d=dirs[-1], radius=area.radius)
+    r, w = area.radius, area.spacing
+    slack_start = _slack(first_t, ends[seq[0]], entry=True, d=dirs[0], radius=r, spacing=w)
+    slack_end = _slack(last_t, ends[seq[-1]], entry=False, d=dirs[-1], radius=r, spacing=w)
     start = _pose(cell, ends, seq[0], dirs[0], start=True)
     end = _pose(cell, ends, seq[-1], dirs[-1], start=False)
     return Variant(tuple(legs), start, end, (slack_start, slack_end))
 
 
-def _slack(track: Track, ends: list[float], *, entry: bool, d: int, radius: float) -> float:
+def _slack(
+    track: Track, ends: list[float], *, entry: bool, d: int, radius: float, spacing: float
+) -> float:
     """How far a cell's first (``entry``) or last track may shrink at that end: only where
     the end is at a forbidden zone and the vehicle has a turn radius to make room for."""
     if radius <= 0:
@@ -428,7 +467,10 @@ def _slack(track: Track, ends: list[float], *, entry: bool, d: int, radius: floa
     at_low = (d > 0) == entry  # the end used is the track's low-x end
     if not (track.hole_a if at_low else track.hole_b):
         return 0.0
-    return min(3.0 * radius, max(0.0, ends[1] - ends[0]))
+    # The wall pass beside the zone covers a band one spacing wide; a track end shortened
+    # beyond most of it would leave ground unseen.
+    room = WALL_SHARE * spacing - radius
+    return max(0.0, min(3.0 * radius, room, ends[1] - ends[0]))
 
 
 def _pose(cell: tuple[Track, ...], ends: list[list[float]], t: int, d: int, *, start: bool) -> Pose:
@@ -456,7 +498,10 @@ def _turn(
     base_p, base_q = ends[p][side_p], ends[q][side_q]
     steps = [0.0]
     if area.radius > 0 and (at_hole_p or at_hole_q):
-        steps += [area.radius * f for f in (0.25, 0.5, 1.0, 1.5, 2.0, 3.0)]
+        room = WALL_SHARE * area.spacing - area.radius  # as in _slack
+        steps += [
+            area.radius * f for f in (0.25, 0.5, 1.0, 1.5, 2.0, 3.0) if area.radius * f <= room
+        ]
     for extra in steps:
         ends[p][side_p] = _pulled(cell[p], base_p, side_p, extra if at_hole_p else 0.0)
         ends[q][side_q] = _pulled(cell[q], base_q, side_q, extra if at_hole_q else 0.0)
@@ -481,9 +526,11 @@ def _pulled(track: Track, value: float, side: int, extra: float) -> float:
 
 
 def items(lay: Layout) -> tuple[list[list[Variant]], int]:
-    """Each cell's variants, in the turned frame, and the widest skip-row step used."""
+    """Each cell's variants and each wall pass's, in the turned frame, and the widest
+    skip-row step used."""
     found = [cell_variants(cell, lay) for cell in lay.cells]
-    return [f[0] for f in found], max((f[1] for f in found), default=1)
+    passes = [walls.pass_variants(p) for p in lay.passes]
+    return [f[0] for f in found] + passes, max((f[1] for f in found), default=1)
 
 
 __all__ = [

@@ -80,7 +80,7 @@ class Zones:
         n = len(a)
         if n == 0:
             return np.zeros(0, dtype=bool)
-        coords = np.stack([a, b], axis=1)
+        coords = np.stack([a, b], axis=1).astype(float)
         # A zero-length segment is a point; shapely wants two distinct points for a line.
         same = np.all(np.abs(coords[:, 0] - coords[:, 1]) < 1e-12, axis=1)
         coords[same, 1, 0] += 1e-9

@@ -7,7 +7,10 @@ A planned survey area counts its planned path (tracks, turns and joins:
 planned (in lint, or planned on board) counts area / track spacing, the lower bound on its
 track length, and is marked inexact. Transit legs run from the previous element's end to
 this element's start at this element's speed (LANGUAGE.md §4); where the coverage pass
-routed one around a forbidden zone (``Element.approach``), its routed length counts.
+routed one around a forbidden zone (``Element.approach``), its routed length counts. Where
+the vehicle has a turn radius and both ends of a straight transit have a heading (the
+direction a track or planned path leaves or enters them), the transit counts the Dubins
+path between those poses instead, in a local plane at the transit: what the vehicle flies.
 Energy uses the profile's power model for the element's mode (payload off in transit).
 
 This pass must not judge the totals (the limits pass compares them with the vehicle's
@@ -33,6 +36,8 @@ def estimate(mission: Mission, ctx: PassContext) -> tuple[Mission, list[Diagnost
     if not ctx.estimates and endurance is None and ctx.profile.limits.max_range is None:
         return mission, []  # nothing would read them: keep `auvc lint` free of geodesics
     previous_end: list[Sequence[float] | None] = [None]
+    previous_last: list[Sequence[float] | None] = [None]  # the position before that end
+    radius = ctx.profile.limits.turn_radius or 0.0
 
     def on_element(element: Element, ancestors: tuple[SubMission, ...]) -> Element:
         r = element.resolved
@@ -42,21 +47,29 @@ def estimate(mission: Mission, ctx: PassContext) -> tuple[Mission, list[Diagnost
             coords = element.coordinates  # run-time object: metres in the object's frame
         length, exact = _length(element.kind, coords, geographic, r)
         start, end = _ends(element.kind, coords)
+        after_start, before_end = _inner_ends(element.kind, coords)
         plan = element.plan
         if plan is not None and plan.legs and geographic:
             # The planned path: its own length (tracks, turns, joins) and its real ends.
             planned = plan.stat("total_m")
             length = planned if planned is not None else length
             exact = planned is not None
-            start, end = plan.legs[0].positions[0], plan.legs[-1].positions[-1]
+            first, last = plan.legs[0].positions, plan.legs[-1].positions
+            start, end = first[0], last[-1]
+            after_start = first[1] if len(first) > 1 else None
+            before_end = last[-2] if len(last) > 1 else None
         transit = 0.0
         if geographic and element.approach:
             # Routed around a forbidden zone by the coverage pass.
             transit = sum(geodesic_length(leg.positions) for leg in element.approach)
         elif geographic and previous_end[0] is not None and start is not None:
             transit = geodesic_length([previous_end[0], start])
+            if radius > 0 and previous_last[0] is not None and after_start is not None:
+                transit += _turning_extra(
+                    (previous_last[0], previous_end[0]), (start, after_start), radius
+                )
         if geographic and end is not None:
-            previous_end[0] = end
+            previous_end[0], previous_last[0] = end, before_end
         velocity = float(r.velocity.value) if r is not None and r.velocity.value else 0.0
         duration = (length + transit) / velocity if velocity > 0 else math.inf
         energy = None
@@ -68,6 +81,42 @@ def estimate(mission: Mission, ctx: PassContext) -> tuple[Mission, list[Diagnost
         return replace(element, estimate=Estimate(length, transit, duration, energy, exact))
 
     return map_elements(mission, on_element), []
+
+
+def _turning_extra(
+    leaving: tuple[Sequence[float], Sequence[float]],
+    entering: tuple[Sequence[float], Sequence[float]],
+    radius: float,
+) -> float:
+    """How much longer than the straight line the Dubins path is from the pose at the end
+    of ``leaving`` (two positions: before, end) to the pose at the start of ``entering``
+    (start, after), in an azimuthal equidistant plane at the transit's start."""
+    from compiler.coverage.turns import dubins_length, heading_of
+    from compiler.frames import WorkingFrame
+
+    frame = WorkingFrame((float(leaving[1][0]), float(leaving[1][1])))
+    before, end, start, after = (
+        (p[0], p[1]) for p in frame.to_metric([leaving[0], leaving[1], entering[0], entering[1]])
+    )
+    if math.dist(before, end) < 1e-6 or math.dist(start, after) < 1e-6:
+        return 0.0
+    a = (end[0], end[1], heading_of(before, end))
+    b = (start[0], start[1], heading_of(start, after))
+    return max(0.0, dubins_length(a, b, radius) - math.dist(end, start))
+
+
+def _inner_ends(kind: ElementKind, coords: Any) -> tuple[Any, Any]:
+    """The positions after the first and before the last, where the element gives the
+    vehicle a heading there (a track); None where it does not (a point, a pass point)."""
+    try:
+        if kind is ElementKind.LINE_STRING and len(coords) >= 2:
+            return coords[1], coords[-2]
+        if kind is ElementKind.MULTI_LINE_STRING:
+            first, last = coords[0], coords[-1]
+            return (first[1] if len(first) > 1 else None), (last[-2] if len(last) > 1 else None)
+    except (IndexError, TypeError):
+        pass
+    return None, None
 
 
 def _lines(kind: ElementKind, coords: Any) -> list[Any]:
