@@ -155,7 +155,8 @@ def coverage_table(runs: int) -> None:
     )
     head = (
         f"{'field':<20}{'tracks':>7}{'turns':>6}{'joins':>6}{'on-track':>10}{'turn':>8}"
-        f"{'transit':>9}{'total':>10}{'bound':>9}{'covered':>9}{'in hole':>8}{'CPU s':>7}"
+        f"{'transit':>9}{'total':>10}{'bound':>9}{'tracks':>9}{'all':>9}{'in hole':>8}"
+        f"{'CPU s':>7}"
     )
     print(head)
     for name, rings, radius in fields:
@@ -163,11 +164,13 @@ def coverage_table(runs: int) -> None:
         print(
             f"{name:<20}{s['track_count']:>7.0f}{s['turn_count']:>6.0f}{s['join_count']:>6.0f}"
             f"{s['on_track_m']:>10.1f}{s['turn_m']:>8.1f}{s['join_m'] + s['transit_m']:>9.1f}"
-            f"{s['total_m']:>10.1f}{s['lower_bound_m']:>9.0f}{s['covered_fraction']:>9.2%}"
+            f"{s['total_m']:>10.1f}{s['lower_bound_m']:>9.0f}"
+            f"{s['track_covered_fraction']:>9.2%}{s['covered_fraction']:>9.2%}"
             f"{s['inside_holes_m']:>8.1f}{cpu:>7.3f}"
         )
     print("  transit = joins between cells (payload on) + transits between parts")
     print("  bound = area / spacing, the least track any pattern needs")
+    print("  covered: by the tracks' swaths (as Fields2Cover counts), and by all payload-on legs")
     print("Fields2Cover 2.1.0 (BENCHMARKS.md): path, on-track, covered, in hole, CPU s")
     for name, ref in REFERENCE.items():
         print(f"  {name:<18}" + " | ".join(ref))
@@ -258,9 +261,11 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=5, help="timed runs per field")
     parser.add_argument("--instances", type=int, default=5, help="random 30-area instances")
+    parser.add_argument("--no-ordering", action="store_true", help="the coverage table only")
     args = parser.parse_args(argv)
     coverage_table(max(1, args.runs))
-    ordering_table(max(1, args.instances))
+    if not args.no_ordering:
+        ordering_table(max(1, args.instances))
     return 0
 
 

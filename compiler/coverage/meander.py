@@ -64,7 +64,7 @@ WALL_SHARE = 0.85
 class Track:
     """One track in the turned frame: on line ``line`` at height ``y`` from ``a`` to ``b``
     (after extension and pull-back); ``raw`` the clipped interval; ``hole_a`` / ``hole_b``
-    whether that end is at a forbidden zone."""
+    whether that end is at a forbidden zone, ``gap_a`` / ``gap_b`` how far short of it."""
 
     line: int
     y: float
@@ -74,6 +74,8 @@ class Track:
     hole_a: bool = False
     hole_b: bool = False
     sliver: bool = False
+    gap_a: float = 0.0
+    gap_b: float = 0.0
 
     @property
     def length(self) -> float:
@@ -91,6 +93,7 @@ class Layout:
     router: Router
     skip: int = 1  # largest skip-row step used (1: adjacent lines)
     passes: tuple[tuple[Point, ...], ...] = ()  # wall passes (compiler.coverage.walls)
+    across: tuple[Layout, ...] = ()  # cells beside a hole flown at right angles instead
 
 
 def router_for(area: Area) -> Router:
@@ -147,7 +150,8 @@ def _estimate(area: Area, direction: float) -> float:
 def _line_offsets(bounds: tuple[float, float, float, float], spacing: float) -> list[float]:
     _, miny, _, maxy = bounds
     width = maxy - miny
-    n = max(1, math.ceil(width / spacing - 1e-9))
+    # A hair of tolerance: coordinates rounded to 0.1 mm must not add a line.
+    n = max(1, math.ceil(width / spacing - 1e-5))
     first = miny + (width - (n - 1) * spacing) / 2.0
     return [first + k * spacing for k in range(n)]
 
@@ -155,8 +159,10 @@ def _line_offsets(bounds: tuple[float, float, float, float], spacing: float) -> 
 # --- tracks ------------------------------------------------------------------------------------
 
 
-def layout(area: Area, direction: float) -> Layout:
-    """Lay the tracks for ``direction`` and group them into cells."""
+def layout(area: Area, direction: float, *, across: bool = True) -> Layout:
+    """Lay the tracks for ``direction`` and group them into cells; with ``across``, a cell
+    whose tracks run into a hole is flown at right angles instead where that is cheaper
+    than stopping short of the hole and covering the gap with a wall pass."""
     turned = area.rotated(-direction)
     free = turned.free
     w = turned.spacing
@@ -187,10 +193,91 @@ def layout(area: Area, direction: float) -> Layout:
         tracks.append(row)
     simple = not turned.holes and free.area >= shapely.convex_hull(free).area * (1 - 1e-9)
     slivers = [] if simple else _slivers(turned, free, holes_edge, ys, tracks)
-    cells = _cells(free, ys, tracks) + [(t,) for t in slivers]
     router = router_for(turned)
-    passes = _wall_passes(turned, free, [t for row in tracks for t in row] + slivers, router)
-    return Layout(direction, turned, tuple(cells), router, passes=tuple(passes))
+    cells = _cells(free, ys, tracks) + [(t,) for t in slivers]
+    turned_cells: list[Layout] = []
+    if across and turned.radius > 0 and turned.holes:
+        kept = []
+        for cell in cells:
+            alt = _across(turned, free, cell)
+            if alt is None:
+                kept.append(cell)
+            else:
+                turned_cells.append(alt)
+        cells = kept
+    passes = _wall_passes(turned, free, [t for cell in cells for t in cell], router)
+    if passes:
+        seen = _swath(passes, turned.spacing)
+        cells = [tuple(_into_band(turned, free, t, seen) for t in cell) for cell in cells]
+    return Layout(
+        direction,
+        turned,
+        tuple(cells),
+        router,
+        passes=tuple(passes),
+        across=tuple(turned_cells),
+    )
+
+
+def _across(area: Area, free: object, cell: tuple[Track, ...]) -> Layout | None:
+    """``cell`` laid at right angles, when its tracks run into a hole and the tracks at
+    right angles do not, and flying those costs less than the cell as laid plus the wall
+    pass and joins its stopped-short ends need (an estimate: a spacing of wall per end,
+    two U-turns)."""
+    blocked = sum(int(t.hole_a) + int(t.hole_b) for t in cell)
+    if not blocked:
+        return None
+    w, r = area.spacing, area.radius
+    region = shapely.union_all(
+        [box(t.raw[0], t.y - w / 2, t.raw[1], t.y + w / 2) for t in cell]
+    ).intersection(free)
+    parts = polygons_of(region)
+    if len(parts) != 1:
+        return None
+    holes = tuple(h for h in area.holes if h.distance(parts[0]) <= area.margin)
+    sub_area = Area(parts[0], holes, w, r, area.swath)
+    sub = layout(sub_area, math.pi / 2, across=False)
+    sub_tracks = [t for c in sub.cells for t in c]
+    if sub.passes or any(t.hole_a or t.hole_b for t in sub_tracks):
+        return None
+    u = u_turn_length(w, r)
+    own = sum(t.length for t in cell) + (len(cell) - 1) * u + blocked * w + 2 * u
+    other = sum(t.length for t in sub_tracks) + (len(sub_tracks) - 1) * u
+    if other >= own:
+        return None
+    return sub
+
+
+def _swath(passes: list[tuple[Point, ...]], spacing: float) -> object:
+    lines = [LineString(p) for p in passes]
+    seen = shapely.union_all(shapely.buffer(lines, spacing / 2, cap_style="flat"))
+    shapely.prepare(seen)
+    return seen
+
+
+def _into_band(area: Area, free: object, t: Track, seen: object) -> Track:
+    """``t`` with each end at a hole moved back to the far side of the band a wall pass
+    covers (``WALL_SHARE`` of a spacing from the hole), where the pass does cover what
+    the track then leaves: shorter tracks, and room for the turns there."""
+    w = area.spacing
+    band = WALL_SHARE * w
+    a, b, gap_a, gap_b = t.a, t.b, t.gap_a, t.gap_b
+    if t.hole_a and gap_a < band:
+        new = a - gap_a + band
+        if _left_seen(free, t.y, a - gap_a, new, w, seen):
+            a, gap_a = new, band
+    if t.hole_b and gap_b < band:
+        new = b + gap_b - band
+        if _left_seen(free, t.y, new, b + gap_b, w, seen):
+            b, gap_b = new, band
+    if b - a < max(0.25 * (t.raw[1] - t.raw[0]), 10 * TOL):
+        return t
+    return replace(t, a=a, b=b, gap_a=gap_a, gap_b=gap_b)
+
+
+def _left_seen(free: object, y: float, lo: float, hi: float, w: float, seen: object) -> bool:
+    strip = shapely.intersection(free, box(lo, y - w / 2, hi, y + w / 2))
+    return float(shapely.area(shapely.difference(strip, seen))) <= 1e-4 * w * w
 
 
 def _wall_passes(
@@ -248,14 +335,17 @@ def _track(
         if stop is not None:
             ext_b, hole_b = stop, True
     pull = area.radius + area.clearance if area.radius > 0 else 0.0
+    contact_a, contact_b = max(a, ext_a), min(b, ext_b)
     if hole_a:
-        ext_a = max(a, ext_a) + pull
+        ext_a = contact_a + pull
     if hole_b:
-        ext_b = min(b, ext_b) - pull
+        ext_b = contact_b - pull
     if ext_a > ext_b:
         mid = (a + b) / 2
         ext_a = ext_b = mid
-    return Track(line, y, ext_a, ext_b, (a, b), bool(hole_a), bool(hole_b))
+    gap_a = ext_a - contact_a if hole_a else 0.0
+    gap_b = contact_b - ext_b if hole_b else 0.0
+    return Track(line, y, ext_a, ext_b, (a, b), bool(hole_a), bool(hole_b), False, gap_a, gap_b)
 
 
 def _first_hole(area: Area, y: float, start: float, end: float) -> float | None:
@@ -469,7 +559,7 @@ def _slack(
         return 0.0
     # The wall pass beside the zone covers a band one spacing wide; a track end shortened
     # beyond most of it would leave ground unseen.
-    room = WALL_SHARE * spacing - radius
+    room = WALL_SHARE * spacing - (track.gap_a if at_low else track.gap_b)
     return max(0.0, min(3.0 * radius, room, ends[1] - ends[0]))
 
 
@@ -498,7 +588,9 @@ def _turn(
     base_p, base_q = ends[p][side_p], ends[q][side_q]
     steps = [0.0]
     if area.radius > 0 and (at_hole_p or at_hole_q):
-        room = WALL_SHARE * area.spacing - area.radius  # as in _slack
+        gaps = [cell[p].gap_b if side_p else cell[p].gap_a] if at_hole_p else []
+        gaps += [cell[q].gap_a if side_q == 0 else cell[q].gap_b] if at_hole_q else []
+        room = WALL_SHARE * area.spacing - max(gaps)  # as in _slack
         steps += [
             area.radius * f for f in (0.25, 0.5, 1.0, 1.5, 2.0, 3.0) if area.radius * f <= room
         ]
@@ -530,7 +622,13 @@ def items(lay: Layout) -> tuple[list[list[Variant]], int]:
     skip-row step used."""
     found = [cell_variants(cell, lay) for cell in lay.cells]
     passes = [walls.pass_variants(p) for p in lay.passes]
-    return [f[0] for f in found] + passes, max((f[1] for f in found), default=1)
+    out = [f[0] for f in found] + passes
+    skip = max((f[1] for f in found), default=1)
+    for sub in lay.across:
+        sub_items, sub_skip = items(sub)
+        out += [[v.rotated(sub.direction) for v in item] for item in sub_items]
+        skip = max(skip, sub_skip)
+    return out, skip
 
 
 __all__ = [

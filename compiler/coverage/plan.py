@@ -82,7 +82,8 @@ def _meander(area: Area, direction: float | None) -> AreaPlan:
         if not whole:
             continue
         variants = tuple(v.rotated(d) for v in whole)
-        plan = AreaPlan("Meander", d, variants, len(lay.cells), skip)
+        pieces = len(lay.cells) + sum(len(sub.cells) for sub in lay.across)
+        plan = AreaPlan("Meander", d, variants, pieces, skip)
         if best is None or plan.best.length < best.best.length - 1e-6:
             best = plan
     if best is None:
