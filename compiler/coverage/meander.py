@@ -617,15 +617,24 @@ def _pulled(track: Track, value: float, side: int, extra: float) -> float:
 # --- the whole pattern ----------------------------------------------------------------------
 
 
-def items(lay: Layout) -> tuple[list[list[Variant]], int]:
+def items(lay: Layout, cache: dict | None = None) -> tuple[list[list[Variant]], int]:
     """Each cell's variants and each wall pass's, in the turned frame, and the widest
-    skip-row step used."""
-    found = [cell_variants(cell, lay) for cell in lay.cells]
+    skip-row step used. ``cache`` keeps the cells' variants between layouts of one area
+    that share cells (``compiler.coverage.hooks`` tries several)."""
+    cache = {} if cache is None else cache
+    found = []
+    for cell in lay.cells:
+        if cell not in cache:
+            cache[cell] = cell_variants(cell, lay)
+        found.append(cache[cell])
     passes = [walls.pass_variants(p) for p in lay.passes]
     out = [f[0] for f in found] + passes
     skip = max((f[1] for f in found), default=1)
     for sub in lay.across:
-        sub_items, sub_skip = items(sub)
+        key = ("across", id(sub))
+        if key not in cache:
+            cache[key] = items(sub)
+        sub_items, sub_skip = cache[key]
         out += [[v.rotated(sub.direction) for v in item] for item in sub_items]
         skip = max(skip, sub_skip)
     return out, skip

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import shapely
 from shapely.geometry import MultiLineString
 
-from compiler.coverage import assemble, meander
+from compiler.coverage import assemble, hooks, meander
 from compiler.coverage.geometry import JOIN, TRACK, TRANSIT, TURN, Area, Variant
 from compiler.coverage.routing import Zones
 
@@ -77,7 +77,10 @@ def _meander(area: Area, direction: float | None) -> AreaPlan:
         if best is not None and guess >= best.best.length * (1 - SECOND_DIRECTION_MARGIN):
             continue
         lay = meander.layout(area, d)
-        cells, skip = meander.items(lay)
+        cache: dict = {}
+        if lay.passes:
+            lay = hooks.improve(lay, lambda c, cache=cache: _ordered_length(c, cache))
+        cells, skip = meander.items(lay, cache)
         whole = assemble.whole_variants(cells, lay.router)
         if not whole:
             continue
@@ -89,6 +92,14 @@ def _meander(area: Area, direction: float | None) -> AreaPlan:
     if best is None:
         return AreaPlan("Meander", direction, (), 0)
     return best
+
+
+def _ordered_length(lay: meander.Layout, cache: dict) -> float | None:
+    """The length of the best order of a layout's pieces (what a hook is judged by)."""
+    pieces, _ = meander.items(lay, cache)
+    if not pieces or any(not p for p in pieces):
+        return None
+    return assemble.join(pieces, lay.router).length
 
 
 def measure(area: Area, variant: Variant) -> dict[str, float]:
