@@ -34,16 +34,16 @@ def test_l_with_hole_stays_out_and_is_covered_by_tracks() -> None:
     area = Area(L_SHAPE, (L_HOLE,), 50, 20, 50)
     stats = measure(area, plan_area(area, "Meander").best)
     assert stats["inside_holes_m"] == 0.0
-    # The strip left of the hole is flown north-south (two tracks that do not run into
-    # it); right of the hole the tracks stop short and one wall pass covers the gap:
-    # 2 + 2 + 3 + 1 + 15 tracks.
+    # The strip on one side of the hole is flown at right angles (two tracks that do not
+    # run into it); on the other the tracks stop short and a wall pass covers the gap,
+    # its ends bent into the neighbouring lines: 2 + 2 + 3 + 1 + 15 tracks.
     assert stats["track_count"] == 23
-    assert stats["track_covered_fraction"] > 0.99999
-    assert stats["covered_fraction"] > 0.99999
+    # All but a sliver of ~15 m² where a hooked track was shortened for the next turn.
+    assert stats["track_covered_fraction"] > 0.9999
+    assert stats["covered_fraction"] > 0.9999
     # Fields2Cover: 14 143.5 m, 310 m of it through the hole, and 15 784.5 m staying out
-    # (BENCHMARKS.md). Covering the ground beside the hole with tracks costs about 230 m
-    # over the 14 066 m of a plan that leaves 1.3 % of the area to the turns.
-    assert stats["total_m"] <= 14_300
+    # (BENCHMARKS.md).
+    assert stats["total_m"] <= 14_143.5
 
 
 def test_l_with_hole_without_turn_radius_is_fully_covered() -> None:

@@ -18,10 +18,10 @@ import math
 import shapely
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
-from shapely.geometry import LineString, MultiLineString, Point, Polygon
+from shapely.geometry import LineString, Point, Polygon
 
 from compiler.coverage.geometry import TRACK, Area
-from compiler.coverage.plan import measure, plan_area
+from compiler.coverage.plan import measure, plan_area, swept
 from compiler.coverage.routing import Zones
 
 
@@ -100,13 +100,8 @@ def test_other_patterns_keep_out_of_holes(area: Area, pattern: str) -> None:
     _check_geometry(area, plan.best.legs)
     if pattern == "Zigzag":
         return
-    lines = [
-        leg.points for leg in plan.best.legs if leg.kind != "transit" and len(set(leg.points)) > 1
-    ]
-    # make_valid: a flat-capped buffer of a path that doubles back can be invalid in GEOS.
-    seen = shapely.make_valid(
-        shapely.buffer(MultiLineString(lines), area.sensor_swath / 2, cap_style="flat")
-    )
+    legs = [leg for leg in plan.best.legs if leg.kind != "transit"]
+    seen = swept(legs, area.sensor_swath / 2)
     unseen = area.free.difference(seen)
     # Elsewhere only slivers: where a ring starts at a vertex, the ends of its loop meet
     # without a join, and adjacent rings' swaths meet edge to edge. Known gap, the reason

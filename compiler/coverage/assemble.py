@@ -22,7 +22,7 @@ import numpy as np
 from compiler.coverage import order
 from compiler.coverage.geometry import JOIN, Path, Variant
 from compiler.coverage.routing import Router
-from compiler.coverage.turns import Pose
+from compiler.coverage.turns import Pose, u_turn_length
 
 MAX_WHOLE_VARIANTS = 8
 # Extra exact runs from the area's corners only for this many items or fewer.
@@ -30,6 +30,8 @@ CORNER_MAX_ITEMS = 8
 # Sliding track ends are priced only for connections at most this many (spacing + turn
 # diameter) long: it is a local manoeuvre next to a zone, and far pairs gain little.
 SLIDING_REACH = 4.0
+# A clear connection this many U-turns long is also priced with its ends moved.
+LONG_JOIN = 1.5
 
 
 def problem_for(
@@ -55,8 +57,8 @@ def _refine_sliding(transit: np.ndarray, nodes: Sequence[Variant], router: Route
     blocked, price the connection with the track ends allowed to slide back."""
     if router.radius <= 0:
         return
-    ends = [i for i, v in enumerate(nodes) if v.slack[1] > 0]
-    starts = [j for j, v in enumerate(nodes) if v.slack[0] > 0]
+    ends = [i for i, v in enumerate(nodes) if v.slack[1] > 0 or v.stretch[1] > 0]
+    starts = [j for j, v in enumerate(nodes) if v.slack[0] > 0 or v.stretch[0] > 0]
     if not ends and not starts:
         return
     a = np.array([(v.end[0], v.end[1]) for v in nodes])
@@ -72,10 +74,16 @@ def _refine_sliding(transit: np.ndarray, nodes: Sequence[Variant], router: Route
     reach = SLIDING_REACH * (router.spacing + 2 * router.radius)
     near = np.hypot(*(a[ii] - b[jj]).T) <= reach
     blocked = near & ~router.zones.clear_segments(a[ii], b[jj])
-    for (i, j), hit in zip(pairs, blocked, strict=True):
-        if hit:
-            u, v = nodes[i], nodes[j]
-            transit[i, j] = router.sliding_cost(u.end, u.slack[1], v.start, v.slack[0])
+    # A clear but roundabout connection may also shrink to a plain turn with the ends moved.
+    turn = u_turn_length(router.spacing, router.radius) if router.spacing > 0 else math.inf
+    long = near & (transit[ii, jj] > LONG_JOIN * turn)
+    for (i, j), hit, slow in zip(pairs, blocked, long, strict=True):
+        u, v = nodes[i], nodes[j]
+        if hit or (slow and (u.stretch[1] > 0 or v.stretch[0] > 0)):
+            cost = router.sliding_cost(
+                u.end, u.slack[1], v.start, v.slack[0], u.stretch[1], v.stretch[0]
+            )
+            transit[i, j] = min(transit[i, j], cost) if slow and not hit else cost
 
 
 def link(
@@ -92,8 +100,12 @@ def link(
     links: list[list[Path]] = []
     for i in range(1, len(pieces)):
         u, v = pieces[i - 1], pieces[i]
-        if router.radius > 0 and (u.slack[1] > 0 or v.slack[0] > 0):
-            du, dv, c = router.connect_sliding(u.end, u.slack[1], v.start, v.slack[0])
+        if router.radius > 0 and (
+            u.slack[1] > 0 or v.slack[0] > 0 or u.stretch[1] > 0 or v.stretch[0] > 0
+        ):
+            du, dv, c = router.connect_sliding(
+                u.end, u.slack[1], v.start, v.slack[0], u.stretch[1], v.stretch[0]
+            )
             if du or dv:
                 pieces[i - 1] = u.trimmed(0.0, du)
                 pieces[i] = v.trimmed(dv, 0.0)

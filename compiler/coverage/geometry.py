@@ -112,6 +112,7 @@ class Variant:
     end: Pose
     slack: tuple[float, float] = (0.0, 0.0)  # how far the first / last track may shrink
     items: tuple[int, ...] = ()  # for a linked variant: the items it flies, in order
+    stretch: tuple[float, float] = (0.0, 0.0)  # how far the first / last track may grow
 
     @property
     def length(self) -> float:
@@ -124,6 +125,7 @@ class Variant:
             flip(self.start),
             (self.slack[1], self.slack[0]),
             self.items[::-1],
+            (self.stretch[1], self.stretch[0]),
         )
 
     def rotated(self, angle: float) -> Variant:
@@ -133,21 +135,24 @@ class Variant:
             rotate_pose(self.end, angle),
             self.slack,
             self.items,
+            self.stretch,
         )
 
     def trimmed(self, start: float, end: float) -> Variant:
-        """The first track shortened by ``start`` metres, the last by ``end`` (both within
-        ``slack``): the start / end poses slide along those tracks."""
+        """The first track shortened by ``start`` metres, the last by ``end`` (within
+        ``slack``; negative: lengthened, within ``stretch``): the start / end poses slide
+        along those tracks."""
         legs = list(self.legs)
         new_start, new_end = self.start, self.end
-        if start > 0 and legs and legs[0].kind == TRACK:
+        if start and legs and legs[0].kind == TRACK:
             new_start = slide(self.start, start)
             legs[0] = _trim(legs[0], start, at_start=True)
-        if end > 0 and legs and legs[-1].kind == TRACK:
+        if end and legs and legs[-1].kind == TRACK:
             new_end = slide(self.end, -end)
             legs[-1] = _trim(legs[-1], end, at_start=False)
-        slack = (0.0 if start > 0 else self.slack[0], 0.0 if end > 0 else self.slack[1])
-        return Variant(tuple(legs), new_start, new_end, slack, self.items)
+        slack = (0.0 if start else self.slack[0], 0.0 if end else self.slack[1])
+        stretch = (0.0 if start else self.stretch[0], 0.0 if end else self.stretch[1])
+        return Variant(tuple(legs), new_start, new_end, slack, self.items, stretch)
 
 
 def slide(pose: Pose, distance: float) -> Pose:
@@ -160,7 +165,7 @@ def slide(pose: Pose, distance: float) -> Pose:
 
 
 def _trim(leg: Path, amount: float, *, at_start: bool) -> Path:
-    """A straight track leg made ``amount`` metres shorter at one end."""
+    """A straight track leg made ``amount`` metres shorter at one end (negative: longer)."""
     (x0, y0), (x1, y1) = leg.points[0], leg.points[-1]
     length = math.hypot(x1 - x0, y1 - y0)
     if length <= 0:
@@ -191,6 +196,19 @@ def rotate_geometry(geom: Any, angle: float) -> Any:
     from shapely import affinity
 
     return affinity.rotate(geom, angle, origin=(0.0, 0.0), use_radians=True)
+
+
+# Metres: unions of pieces that share edges run on this grid (fixed-precision overlay).
+GRID = 1e-6
+
+
+def union(geoms: Sequence[Any]) -> Any:
+    """The union of polygons that may meet edge to edge (strips, swaths).
+
+    GEOS 3.14's floating-point cascaded union can drop whole pieces of such a set (seen:
+    8 % of a meander's swaths, 30 strips meeting edge to edge, gone); on a micrometre
+    grid it is exact."""
+    return shapely.union_all(list(geoms), grid_size=GRID)
 
 
 def polygons_of(geom: Any) -> list[Polygon]:
@@ -231,4 +249,5 @@ __all__ = [
     "rotate_point",
     "rotate_pose",
     "slide",
+    "union",
 ]

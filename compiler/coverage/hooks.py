@@ -127,6 +127,8 @@ def _kept(t: Track, lo: float, hi: float) -> Track:
         b=hi,
         hole_a=t.hole_a and at_a,
         hole_b=t.hole_b and at_b,
+        split_a=not at_a,
+        split_b=not at_b,
         gap_a=t.gap_a if at_a else 0.0,
         gap_b=t.gap_b if at_b else 0.0,
     )

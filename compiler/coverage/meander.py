@@ -48,7 +48,16 @@ from shapely.geometry import LineString, box
 
 from compiler.coverage import walls
 from compiler.coverage.bounds import convex_hull
-from compiler.coverage.geometry import TRACK, TURN, Area, Path, Variant, lines_of, polygons_of
+from compiler.coverage.geometry import (
+    TRACK,
+    TURN,
+    Area,
+    Path,
+    Variant,
+    lines_of,
+    polygons_of,
+    union,
+)
 from compiler.coverage.routing import TOL, Router, Zones
 from compiler.coverage.turns import Point, Pose, dubins_paths, u_turn_length
 
@@ -76,6 +85,8 @@ class Track:
     sliver: bool = False
     gap_a: float = 0.0
     gap_b: float = 0.0
+    split_a: bool = False  # that end is where a hook took the rest of the line
+    split_b: bool = False
 
     @property
     def length(self) -> float:
@@ -228,9 +239,9 @@ def _across(area: Area, free: object, cell: tuple[Track, ...]) -> Layout | None:
     if not blocked:
         return None
     w, r = area.spacing, area.radius
-    region = shapely.union_all(
-        [box(t.raw[0], t.y - w / 2, t.raw[1], t.y + w / 2) for t in cell]
-    ).intersection(free)
+    region = union([box(t.raw[0], t.y - w / 2, t.raw[1], t.y + w / 2) for t in cell]).intersection(
+        free
+    )
     parts = polygons_of(region)
     if len(parts) != 1:
         return None
@@ -250,7 +261,7 @@ def _across(area: Area, free: object, cell: tuple[Track, ...]) -> Layout | None:
 
 def _swath(passes: list[tuple[Point, ...]], spacing: float) -> object:
     lines = [LineString(p) for p in passes]
-    seen = shapely.union_all(shapely.buffer(lines, spacing / 2, cap_style="flat"))
+    seen = union(shapely.buffer(lines, spacing / 2, cap_style="flat"))
     shapely.prepare(seen)
     return seen
 
@@ -414,7 +425,7 @@ def _slivers(
             for t in tracks[k]
         ]
         for _ in range(SLIVER_ROUNDS):
-            left = strip.difference(shapely.union_all(reach)) if reach else strip
+            left = strip.difference(union(reach)) if reach else strip
             added = False
             for part in polygons_of(left):
                 if part.area < SLIVER_AREA * w * w:
@@ -542,9 +553,13 @@ def _build(
     r, w = area.radius, area.spacing
     slack_start = _slack(first_t, ends[seq[0]], entry=True, d=dirs[0], radius=r, spacing=w)
     slack_end = _slack(last_t, ends[seq[-1]], entry=False, d=dirs[-1], radius=r, spacing=w)
+    grow = (
+        _stretch(first_t, entry=True, d=dirs[0], area=area),
+        _stretch(last_t, entry=False, d=dirs[-1], area=area),
+    )
     start = _pose(cell, ends, seq[0], dirs[0], start=True)
     end = _pose(cell, ends, seq[-1], dirs[-1], start=False)
-    return Variant(tuple(legs), start, end, (slack_start, slack_end))
+    return Variant(tuple(legs), start, end, (slack_start, slack_end), stretch=grow)
 
 
 def _slack(
@@ -555,12 +570,25 @@ def _slack(
     if radius <= 0:
         return 0.0
     at_low = (d > 0) == entry  # the end used is the track's low-x end
+    if track.split_a if at_low else track.split_b:
+        # Where a hook took the rest of the line, its turn sees most of what is given up.
+        return max(0.0, min(radius, ends[1] - ends[0]))
     if not (track.hole_a if at_low else track.hole_b):
         return 0.0
     # The wall pass beside the zone covers a band one spacing wide; a track end shortened
     # beyond most of it would leave ground unseen.
     room = WALL_SHARE * spacing - (track.gap_a if at_low else track.gap_b)
     return max(0.0, min(3.0 * radius, room, ends[1] - ends[0]))
+
+
+def _stretch(track: Track, *, entry: bool, d: int, area: Area) -> float:
+    """How far a cell's first or last track may grow at that end: back towards the zone
+    from the far side of a wall pass's band, to where a turn still fits."""
+    at_low = (d > 0) == entry
+    if not (track.hole_a if at_low else track.hole_b) or area.radius <= 0:
+        return 0.0
+    gap = track.gap_a if at_low else track.gap_b
+    return max(0.0, gap - (area.radius + area.clearance))
 
 
 def _pose(cell: tuple[Track, ...], ends: list[list[float]], t: int, d: int, *, start: bool) -> Pose:

@@ -25,10 +25,9 @@ import math
 from dataclasses import dataclass
 
 import shapely
-from shapely.geometry import MultiLineString
 
 from compiler.coverage import assemble, hooks, meander
-from compiler.coverage.geometry import JOIN, TRACK, TRANSIT, TURN, Area, Variant
+from compiler.coverage.geometry import JOIN, TRACK, TRANSIT, TURN, Area, Variant, union
 from compiler.coverage.routing import Zones
 
 PATTERNS = ("Meander", "Zigzag", "ConvergingSpiral", "DivergingSpiral")
@@ -134,21 +133,27 @@ def measure(area: Area, variant: Variant) -> dict[str, float]:
     }
 
 
-def _covered(free: object, legs: list, half: float) -> float:
-    lines = []
-    for leg in legs:
-        pts = _distinct(leg.points)
-        if len(pts) >= 2:
-            lines.append(pts)
+def swept(legs: list, half: float) -> object:
+    """The ground within ``half`` of the legs: each leg's flat-capped buffer, united.
+
+    Buffering them as one MultiLineString is not the same: where legs overlap or run
+    back along each other (tracks split by a hole, a pass beside tracks) GEOS can drop
+    whole strips from such a buffer (seen: 2 % of an area with two holes); and the union
+    runs on a grid (``geometry.union``)."""
+    lines = [shapely.linestrings(pts) for leg in legs if len(pts := _distinct(leg.points)) >= 2]
     if not lines:
+        return shapely.Polygon()
+    pieces = shapely.buffer(lines, half, cap_style="flat", join_style="round")
+    # A flat-capped buffer of a path that doubles back can come out invalid ("side
+    # location conflict"); the repaired geometry covers the same ground.
+    pieces = [p if p.is_valid else shapely.make_valid(p) for p in pieces]
+    return union(pieces)
+
+
+def _covered(free: object, legs: list, half: float) -> float:
+    if not legs:
         return 0.0
-    swept = shapely.buffer(MultiLineString(lines), half, cap_style="flat", join_style="round")
-    try:
-        return float(shapely.area(shapely.intersection(swept, free)))
-    except shapely.errors.GEOSException:
-        # Flat-capped buffers of paths that double back can come out invalid ("side
-        # location conflict"); the repaired geometry covers the same ground.
-        return float(shapely.area(shapely.intersection(shapely.make_valid(swept), free)))
+    return float(shapely.area(shapely.intersection(swept(legs, half), free)))
 
 
 def _distinct(points: tuple) -> list:
@@ -159,4 +164,4 @@ def _distinct(points: tuple) -> list:
     return out
 
 
-__all__ = ["PATTERNS", "AreaPlan", "measure", "plan_area"]
+__all__ = ["PATTERNS", "AreaPlan", "measure", "plan_area", "swept"]

@@ -123,6 +123,10 @@ class Router:
         self.spacing = spacing  # of the pattern it serves (sizes local manoeuvres)
         self._graph: Any = None
         self._nodes: np.ndarray | None = None
+        # Sliding connections priced so far: the ordering of every layout tried for one
+        # area (compiler.coverage.hooks) asks for the same pairs again.
+        self._sliding: dict[tuple[float, ...], tuple[float, float, Connection]] = {}
+        self._costs: dict[tuple[float, ...], float] = {}
 
     # --- single connections ---------------------------------------------------------------
 
@@ -176,22 +180,50 @@ class Router:
         return max(head + middle + tail, polyline_length(route))
 
     def connect_sliding(
-        self, a: Pose, slack_a: float, b: Pose, slack_b: float
+        self,
+        a: Pose,
+        slack_a: float,
+        b: Pose,
+        slack_b: float,
+        stretch_a: float = 0.0,
+        stretch_b: float = 0.0,
     ) -> tuple[float, float, Connection]:
         """A connection where pose ``a`` may move back along its heading by up to
-        ``slack_a`` (shortening the track it ends) and ``b`` forward by up to ``slack_b``:
-        ``(shift_a, shift_b, connection)`` for the shortest connection the vehicle can fly
-        as drawn — the track given up is not counted as saved, since the ground under it
-        is seen only where the connection passes — and no shift when nothing flies. The
-        route round the zones is found once; shifted ends only change how it is joined.
-        Shifts are tried smallest first, up to two turn radii beyond the first that flies."""
+        ``slack_a`` (shortening the track it ends) and ``b`` forward by up to ``slack_b``,
+        or the other way by up to ``stretch_a`` / ``stretch_b`` (lengthening them; shifts
+        then negative): ``(shift_a, shift_b, connection)`` for the shortest connection the
+        vehicle can fly as drawn — the track given up is not counted as saved, since the
+        ground under it is seen only where the connection passes, and track added is
+        counted — and no shift when nothing flies or nothing is shorter. The route round
+        the zones is found once; shifted ends only change how it is joined. Shifts are
+        tried smallest first, up to two turn radii beyond the first that flies."""
+        key = (*a, slack_a, *b, slack_b, stretch_a, stretch_b)
+        if key not in self._sliding:
+            self._sliding[key] = self._connect_sliding(a, slack_a, b, slack_b, stretch_a, stretch_b)
+        return self._sliding[key]
+
+    def _connect_sliding(
+        self,
+        a: Pose,
+        slack_a: float,
+        b: Pose,
+        slack_b: float,
+        stretch_a: float,
+        stretch_b: float,
+    ) -> tuple[float, float, Connection]:
         plain = self.connect(a, b)
-        if plain.clear and not plain.sharp:
+        stretching = stretch_a > 0 or stretch_b > 0
+        if plain.clear and not plain.sharp and not stretching:
             return 0.0, 0.0, plain
         route = self.route((a[0], a[1]), (b[0], b[1]))
         best: tuple[float, float, float, Connection] | None = None
-        for da, db in self._combos(slack_a, slack_b)[1:]:
-            if best is not None and da + db > best[1] + best[2] + 2 * self.radius + 1e-9:
+        if plain.clear and not plain.sharp:
+            best = (plain.length, 0.0, 0.0, plain)
+        combos = self._combos(slack_a, slack_b, stretch_a, stretch_b)[1:]
+        first: float | None = None
+        for da, db in combos:
+            size = abs(da) + abs(db)
+            if first is not None and size > first + 2 * self.radius + 1e-9:
                 break
             a2, b2 = _slide(a, -da), _slide(b, db)
             found = None
@@ -203,33 +235,49 @@ class Router:
                 found = self._fly(a2, b2, [(a2[0], a2[1]), *route[1:-1], (b2[0], b2[1])])
             if found is None:
                 continue
-            score = found.length
+            first = size if first is None else first
+            score = found.length + max(0.0, -da) + max(0.0, -db)
             if best is None or score < best[0] - 1e-9:
                 best = (score, da, db, found)
         if best is None:
             return 0.0, 0.0, plain
         return best[1], best[2], best[3]
 
-    def sliding_cost(self, a: Pose, slack_a: float, b: Pose, slack_b: float) -> float:
+    def sliding_cost(
+        self,
+        a: Pose,
+        slack_a: float,
+        b: Pose,
+        slack_b: float,
+        stretch_a: float = 0.0,
+        stretch_b: float = 0.0,
+    ) -> float:
         """What ``connect_sliding``'s connection adds to the path (its length less the
-        track it cuts)."""
-        da, db, c = self.connect_sliding(a, slack_a, b, slack_b)
+        track it cuts, plus the track it adds)."""
+        da, db, c = self.connect_sliding(a, slack_a, b, slack_b, stretch_a, stretch_b)
         return c.length - da - db
 
-    def _combos(self, slack_a: float, slack_b: float) -> list[tuple[float, float]]:
-        """Shift pairs to try, least shift first: one end, the other, or both alike."""
-        sa, sb = self._shifts(slack_a), self._shifts(slack_b)
+    def _combos(
+        self, slack_a: float, slack_b: float, stretch_a: float = 0.0, stretch_b: float = 0.0
+    ) -> list[tuple[float, float]]:
+        """Shift pairs to try, least shift first: one end, the other, or both (alike, or
+        one shortened as much as the other grows)."""
+        sa = self._shifts(slack_a) + [-s for s in self._shifts(stretch_a)[1:]]
+        sb = self._shifts(slack_b) + [-s for s in self._shifts(stretch_b)[1:]]
         combos = {(0.0, 0.0)}
         combos.update((s, 0.0) for s in sa)
         combos.update((0.0, t) for t in sb)
-        combos.update((s, t) for s in sa for t in sb if abs(s - t) < 1e-9)
-        return sorted(combos, key=lambda c: (c[0] + c[1], c))
+        combos.update((s, t) for s in sa for t in sb if abs(abs(s) - abs(t)) < 1e-9)
+        return sorted(combos, key=lambda c: (abs(c[0]) + abs(c[1]), c))
 
     def _shifts(self, slack: float) -> list[float]:
         if slack <= 0 or self.radius <= 0:
             return [0.0]
         steps = (0.5, 1.0, 2.0, 3.0)
-        return [0.0, *(f * self.radius for f in steps if f * self.radius <= slack + 1e-9)]
+        out = [0.0, *(f * self.radius for f in steps if f * self.radius <= slack + 1e-9)]
+        if slack > 1e-9 and all(abs(slack - s) > 1e-6 for s in out):
+            out.append(slack)  # all of it: a stretch back to where the turn just fits
+        return sorted(out)
 
     def route(self, a: Point, b: Point) -> list[Point] | None:
         """Shortest clear polyline from ``a`` to ``b`` (straight when that is clear)."""
@@ -275,21 +323,34 @@ class Router:
         out = np.zeros((n, m))
         if n == 0 or m == 0:
             return out
-        ii, jj = np.meshgrid(np.arange(n), np.arange(m), indexing="ij")
-        ok = self.zones.clear_segments(e[ii.ravel()], s[jj.ravel()]).reshape(n, m)
-        radius = self.radius
-        blocked = np.argwhere(~ok)
-        routes = self._routes(e, s, blocked) if len(blocked) else {}
+        # Pairs priced before (another layout of the same area shares most poses).
+        todo = []
         for i in range(n):
             for j in range(m):
-                if ok[i, j]:
-                    out[i, j] = dubins_paths(ends[i], starts[j], radius)[0].length
-                    continue
+                known = self._costs.get((*ends[i], *starts[j]))
+                if known is None:
+                    todo.append((i, j))
+                else:
+                    out[i, j] = known
+        if not todo:
+            return out
+        ii = np.array([p[0] for p in todo])
+        jj = np.array([p[1] for p in todo])
+        ok = self.zones.clear_segments(e[ii], s[jj])
+        radius = self.radius
+        blocked = np.array([p for p, clear in zip(todo, ok, strict=True) if not clear])
+        routes = self._routes(e, s, blocked) if len(blocked) else {}
+        for (i, j), clear in zip(todo, ok, strict=True):
+            if clear:
+                cost = dubins_paths(ends[i], starts[j], radius)[0].length
+            else:
                 route = routes.get((i, j))
                 if route is None:
-                    out[i, j] = 1e3 * (1.0 + float(np.hypot(*(e[i] - s[j]))))
+                    cost = 1e3 * (1.0 + float(np.hypot(*(e[i] - s[j]))))
                 else:
-                    out[i, j] = self.estimate_route(ends[i], starts[j], route)
+                    cost = self.estimate_route(ends[i], starts[j], route)
+            out[i, j] = cost
+            self._costs[(*ends[i], *starts[j])] = cost
         return out
 
     def _routes(
