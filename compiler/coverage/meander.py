@@ -444,10 +444,15 @@ def _slivers(
 def _sliver(
     area: Area, part: object, holes_edge: object, line: int, minx: float, maxx: float
 ) -> Track | None:
-    """A track along the middle of ``part``, reaching as far as the part does."""
+    """A track along the middle of ``part``, reaching as far as the part does. The middle
+    of its bounds may miss it (a needle of the outline reaching across the strip): then
+    through its centroid, or any point inside it."""
     _, py0, _, py1 = part.bounds
-    yc = (py0 + py1) / 2
-    spans = lines_of(part.intersection(LineString([(minx - 1, yc), (maxx + 1, yc)])))
+    spans: list = []
+    for yc in ((py0 + py1) / 2, part.centroid.y, part.representative_point().y):
+        spans = lines_of(part.intersection(LineString([(minx - 1, yc), (maxx + 1, yc)])))
+        if spans:
+            break
     if not spans:
         return None
     longest = max(spans, key=lambda g: g.length)
