@@ -24,11 +24,20 @@ In a frame turned so the tracks run along +x:
 
 Coverage next to a forbidden zone: a vehicle with a turn radius must turn short of it, so
 the ground between a pulled-back track end and the zone would be seen only by the turn,
-which survey practice does not count. A *wall pass* (``compiler.coverage.walls``) follows
-the zone's outline half a swath out wherever tracks stop short of it, and is ordered and
-joined like a cell; track ends next to a zone are never pulled back (for a turn or a join)
-beyond most of the band that pass covers. On the L-with-hole benchmark this covers the
-whole area with tracks at about 4 % more path than leaving that ground to the turns.
+which survey practice does not count. Two remedies, chosen per cell:
+
+- a cell whose tracks run into a zone is flown at right angles instead (its own small
+  meander, ``layout(..., across=False)``) when those tracks do not run into one and cost
+  less than the cell plus the pass it would need (an estimate);
+- otherwise a *wall pass* (``compiler.coverage.walls``) follows the zone's outline half a
+  swath out wherever tracks stop short of it, and the tracks there end at the far side of
+  the band it covers (``_into_band``); ``compiler.coverage.hooks`` bends a pass's ends
+  into the neighbouring lines' tracks where that shortens the survey.
+
+Track ends at a zone are never shortened (for a turn or a join) beyond most of that band,
+and a cell's first or last track may grow back towards the zone (``Variant.stretch``)
+where a join then becomes a plain turn. On the L-with-hole benchmark the tracks cover all
+but ~15 m² of the area in 14 123 m, against Fields2Cover's 14 144 m through the hole.
 
 ``sweep_directions`` proposes track directions when the mission leaves it free: the hull
 edges (rotating calipers: the edge of minimum width needs the fewest tracks for a convex
@@ -65,6 +74,7 @@ CANDIDATE_EDGES = 24  # longest area edges whose directions are tried as sweep d
 SLIVER_AREA = 0.02  # a strip's uncovered piece gets its own track above this (× spacing²)
 SLIVER_ROUNDS = 3
 EDGE_TOLERANCE = 0.01  # of a spacing: ground this close to a strip's edge is the neighbour's
+WIDTH_TOLERANCE = 5e-4  # of an area's width: ground at its edges left for one line fewer
 # A track end at a hole stays within this share of a spacing of it (its wall pass's band).
 WALL_SHARE = 0.85
 
@@ -161,8 +171,10 @@ def _estimate(area: Area, direction: float) -> float:
 def _line_offsets(bounds: tuple[float, float, float, float], spacing: float) -> list[float]:
     _, miny, _, maxy = bounds
     width = maxy - miny
-    # A hair of tolerance: coordinates rounded to 0.1 mm must not add a line.
-    n = max(1, math.ceil(width / spacing - 1e-5))
+    # An area a few centimetres wider than n spacings (coordinates rounded to 1e-6°, or
+    # a rectangle drawn by hand) gets n lines, not n + 1: the outermost run up to
+    # WIDTH_TOLERANCE of the width less than half a spacing inside the edges.
+    n = max(1, math.ceil(width * (1 - WIDTH_TOLERANCE) / spacing - 1e-9))
     first = miny + (width - (n - 1) * spacing) / 2.0
     return [first + k * spacing for k in range(n)]
 
@@ -458,6 +470,8 @@ def _sliver(
     longest = max(spans, key=lambda g: g.length)
     xs = [c[0] for c in longest.coords]
     t = _track(area, part, holes_edge, line, yc, min(xs), max(xs), -math.inf, math.inf)
+    if t.length < 10 * TOL:
+        return None  # squeezed to nothing between zones: their wall passes see it
     return replace(t, sliver=True)
 
 
