@@ -22,6 +22,7 @@ by ``write_rich``.
 from __future__ import annotations
 
 import json
+import math
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any, TextIO
@@ -154,9 +155,18 @@ def _plan_line(plan: dict[str, Any]) -> Line:
         text += f", {stats['track_count']:.0f} tracks"
     if stats.get("total_m"):
         text += f", {format_length(stats['total_m'])} planned"
-    if stats.get("covered_fraction") is not None:
-        text += f", covers {stats['covered_fraction']:.0%}"
+    if stats.get("track_covered_fraction") is not None:
+        # What the tracks' swaths see (turns and joins not counted, as survey crews count).
+        text += f", tracks cover {_percent(stats['track_covered_fraction'])}"
+    elif stats.get("covered_fraction") is not None:
+        text += f", covers {_percent(stats['covered_fraction'])}"
     return (("plan ", "label"), (text, "value"))
+
+
+def _percent(fraction: float) -> str:
+    """A covered fraction to two decimals, rounded down: a gap is never shown as 100 %."""
+    hundredths = math.floor(fraction * 10000 + 1e-6) / 100  # 1e-6: float noise in an area ratio
+    return f"{hundredths:.2f}%"
 
 
 def _estimate_line(node: dict[str, Any]) -> Line | None:
