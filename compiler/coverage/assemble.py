@@ -32,6 +32,7 @@ CORNER_MAX_ITEMS = 8
 SLIDING_REACH = 4.0
 # A clear connection this many U-turns long is also priced with its ends moved.
 LONG_JOIN = 1.5
+STRETCH_REACH = 1.5  # × (spacing + turn diameter)
 
 
 def problem_for(
@@ -76,7 +77,10 @@ def _refine_sliding(transit: np.ndarray, nodes: Sequence[Variant], router: Route
     blocked = near & ~router.zones.clear_segments(a[ii], b[jj])
     # A clear but roundabout connection may also shrink to a plain turn with the ends moved.
     turn = u_turn_length(router.spacing, router.radius) if router.spacing > 0 else math.inf
-    long = near & (transit[ii, jj] > LONG_JOIN * turn)
+    # Moving ends by a stretch or a slack only turns a join into a plain turn between
+    # neighbouring tracks: look at pairs that close only.
+    close = np.hypot(*(a[ii] - b[jj]).T) <= STRETCH_REACH * (router.spacing + 2 * router.radius)
+    long = close & (transit[ii, jj] > LONG_JOIN * turn)
     for (i, j), hit, slow in zip(pairs, blocked, long, strict=True):
         u, v = nodes[i], nodes[j]
         if hit or (slow and (u.stretch[1] > 0 or v.stretch[0] > 0)):

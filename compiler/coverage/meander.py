@@ -182,7 +182,9 @@ def _line_offsets(bounds: tuple[float, float, float, float], spacing: float) -> 
 # --- tracks ------------------------------------------------------------------------------------
 
 
-def layout(area: Area, direction: float, *, across: bool = True) -> Layout:
+def layout(
+    area: Area, direction: float, *, across: bool = True, router: Router | None = None
+) -> Layout:
     """Lay the tracks for ``direction`` and group them into cells; with ``across``, a cell
     whose tracks run into a hole is flown at right angles instead where that is cheaper
     than stopping short of the hole and covering the gap with a wall pass."""
@@ -216,7 +218,7 @@ def layout(area: Area, direction: float, *, across: bool = True) -> Layout:
         tracks.append(row)
     simple = not turned.holes and free.area >= shapely.convex_hull(free).area * (1 - 1e-9)
     slivers = [] if simple else _slivers(turned, free, holes_edge, ys, tracks)
-    router = router_for(turned)
+    router = router_for(turned) if router is None else router  # same frame: reusable
     cells = _cells(free, ys, tracks) + [(t,) for t in slivers]
     turned_cells: list[Layout] = []
     if across and turned.radius > 0 and turned.holes:
@@ -251,9 +253,11 @@ def _across(area: Area, free: object, cell: tuple[Track, ...]) -> Layout | None:
     if not blocked:
         return None
     w, r = area.spacing, area.radius
-    region = union([box(t.raw[0], t.y - w / 2, t.raw[1], t.y + w / 2) for t in cell]).intersection(
-        free
-    )
+    # The strips as far as the tracks reach (past their clipped span where a sloping edge
+    # needed it) or the line does (up to a hole the track stops short of).
+    region = union(
+        [box(min(t.a, t.raw[0]), t.y - w / 2, max(t.b, t.raw[1]), t.y + w / 2) for t in cell]
+    ).intersection(free)
     parts = polygons_of(region)
     if len(parts) != 1:
         return None
@@ -266,6 +270,7 @@ def _across(area: Area, free: object, cell: tuple[Track, ...]) -> Layout | None:
     u = u_turn_length(w, r)
     own = sum(t.length for t in cell) + (len(cell) - 1) * u + blocked * w + 2 * u
     other = sum(t.length for t in sub_tracks) + (len(sub_tracks) - 1) * u
+    other += (len(sub.cells) - 1) * 2 * u  # its own cells are joined too
     if other >= own:
         return None
     return sub

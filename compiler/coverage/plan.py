@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import shapely
 
-from compiler.coverage import assemble, hooks, meander
+from compiler.coverage import assemble, hooks, meander, order
 from compiler.coverage.geometry import JOIN, TRACK, TRANSIT, TURN, Area, Variant, union
 from compiler.coverage.routing import Zones
 
@@ -75,10 +75,7 @@ def _meander(area: Area, direction: float | None) -> AreaPlan:
         # cost: plan another only when it could beat the plan in hand by a margin.
         if best is not None and guess >= best.best.length * (1 - SECOND_DIRECTION_MARGIN):
             continue
-        lay = meander.layout(area, d)
-        cache: dict = {}
-        if lay.passes:
-            lay = hooks.improve(lay, lambda c, cache=cache: _ordered_length(c, cache))
+        lay, cache = _layout(area, d)
         cells, skip = meander.items(lay, cache)
         whole = assemble.whole_variants(cells, lay.router)
         if not whole:
@@ -93,12 +90,32 @@ def _meander(area: Area, direction: float | None) -> AreaPlan:
     return best
 
 
+def _layout(area: Area, direction: float) -> tuple[meander.Layout, dict]:
+    """The meander's layout for ``direction`` with its hooks, and the cells' variants it
+    was judged by. Where cells were laid at right angles, the layout without that is
+    ordered too and the shorter kept (the choice per cell is an estimate)."""
+    lay = meander.layout(area, direction)
+    cache: dict = {}
+    if lay.across:
+        plain = meander.layout(area, direction, across=False, router=lay.router)
+        plain_cache: dict = {}
+        mine, other = _ordered_length(lay, cache), _ordered_length(plain, plain_cache)
+        if other is not None and (mine is None or other < mine - 1e-6):
+            lay, cache = plain, plain_cache
+    if lay.passes:
+        lay = hooks.improve(lay, lambda c: _ordered_length(c, cache))
+    return lay, cache
+
+
 def _ordered_length(lay: meander.Layout, cache: dict) -> float | None:
     """The length of the best order of a layout's pieces (what a hook is judged by)."""
     pieces, _ = meander.items(lay, cache)
     if not pieces or any(not p for p in pieces):
         return None
-    return assemble.join(pieces, lay.router).length
+    if len(pieces) == 1:
+        return min(v.length for v in pieces[0])
+    problem, _ = assemble.problem_for(pieces, lay.router)
+    return order.solve(problem).cost
 
 
 def measure(area: Area, variant: Variant) -> dict[str, float]:

@@ -226,8 +226,13 @@ class Router:
             if first is not None and size > first + 2 * self.radius + 1e-9:
                 break
             a2, b2 = _slide(a, -da), _slide(b, db)
+            added = max(0.0, -da) + max(0.0, -db)
+            if best is not None and math.dist(a2[:2], b2[:2]) + added >= best[0]:
+                continue  # not even the straight line would beat what is in hand
             found = None
             direct = dubins_paths(a2, b2, self.radius)[0]
+            if best is not None and direct.length + added >= best[0]:
+                continue  # no flyable connection is shorter than the Dubins path
             points = direct.sample()
             if self.zones.clear(points):
                 found = Connection(tuple(points), direct.length)
@@ -236,7 +241,7 @@ class Router:
             if found is None:
                 continue
             first = size if first is None else first
-            score = found.length + max(0.0, -da) + max(0.0, -db)
+            score = found.length + added
             if best is None or score < best[0] - 1e-9:
                 best = (score, da, db, found)
         if best is None:
