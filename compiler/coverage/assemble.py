@@ -29,7 +29,7 @@ MAX_WHOLE_VARIANTS = 8
 CORNER_MAX_ITEMS = 8
 # Sliding track ends are priced only for connections at most this many (spacing + turn
 # diameter) long: it is a local manoeuvre next to a zone, and far pairs gain little.
-SLIDING_REACH = 4.0
+SLIDING_REACH = 2.0
 # A clear connection this many U-turns long is also priced with its ends moved.
 LONG_JOIN = 1.5
 STRETCH_REACH = 1.5  # × (spacing + turn diameter)

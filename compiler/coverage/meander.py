@@ -72,7 +72,7 @@ from compiler.coverage.turns import Point, Pose, dubins_paths, u_turn_length
 
 CANDIDATE_EDGES = 24  # longest area edges whose directions are tried as sweep directions
 SLIVER_AREA = 0.02  # a strip's uncovered piece gets its own track above this (× spacing²)
-SLIVER_ROUNDS = 3
+SLIVER_ROUNDS = 6  # a piece wrapping round a hole may need one track per side and one below
 EDGE_TOLERANCE = 0.01  # of a spacing: ground this close to a strip's edge is the neighbour's
 WIDTH_TOLERANCE = 5e-4  # of an area's width: ground at its edges left for one line fewer
 # A track end at a hole stays within this share of a spacing of it (its wall pass's band).

@@ -127,6 +127,7 @@ class Router:
         # area (compiler.coverage.hooks) asks for the same pairs again.
         self._sliding: dict[tuple[float, ...], tuple[float, float, Connection]] = {}
         self._costs: dict[tuple[float, ...], float] = {}
+        self._route_cache: dict[tuple[float, ...], tuple[Point, ...] | None] = {}
 
     # --- single connections ---------------------------------------------------------------
 
@@ -286,6 +287,14 @@ class Router:
 
     def route(self, a: Point, b: Point) -> list[Point] | None:
         """Shortest clear polyline from ``a`` to ``b`` (straight when that is clear)."""
+        key = (a[0], a[1], b[0], b[1])
+        if key not in self._route_cache:
+            found = self._route(a, b)
+            self._route_cache[key] = None if found is None else tuple(found)
+        cached = self._route_cache[key]
+        return None if cached is None else list(cached)
+
+    def _route(self, a: Point, b: Point) -> list[Point] | None:
         ends = np.array([a]), np.array([b])
         if self.zones.clear_segments(*ends)[0]:
             return [a, b]
