@@ -24,7 +24,7 @@ from typing import Any
 import shapely
 from shapely.geometry import LineString
 
-from compiler.coverage.geometry import TRACK, Area, Path, Variant, lines_of
+from compiler.coverage.geometry import TRACK, Area, Path, Variant, lines_of, union
 from compiler.coverage.routing import Router
 from compiler.coverage.turns import Point, fillet, heading_of, polyline_length
 
@@ -45,7 +45,7 @@ def wall_passes(area: Area, gaps: Sequence[Any], router: Router) -> list[tuple[P
     pieces = [g for g in gaps if g is not None and not g.is_empty and g.area > MIN_GAP * w * w]
     if not pieces or not area.holes:
         return []
-    need = shapely.union_all(pieces).buffer(TOUCH)
+    need = union(pieces).buffer(TOUCH)  # the gaps meet edge to edge: a grid union
     pull = area.radius + area.clearance
     keep_in = area.shell.buffer(0.5 * w)
     out: list[tuple[Point, ...]] = []
