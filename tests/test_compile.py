@@ -181,3 +181,14 @@ def test_a_position_off_the_globe_is_a_finding_not_a_crash() -> None:
     result = compile_text(json.dumps(doc), "generic")
     assert not result.outputs
     assert "AUV204" in {d.code for d in result.diagnostics}
+
+
+def test_an_area_that_is_no_polygon_in_metres_is_a_finding_not_a_crash() -> None:
+    # One corner's longitude with the wrong sign: valid-looking in longitude/latitude (the
+    # edge only crosses the antimeridian, AUV233), but drawn in metres the outline crosses
+    # itself and its hole lies outside it; GEOS could not subtract the hole.
+    doc = json.loads((EXAMPLES / "anchorage_exclusion_zone.geojson").read_text())
+    doc["geometries"][1]["coordinates"][0][1][0] = -90.0
+    result = compile_text(doc, "generic")
+    assert not result.outputs
+    assert "AUV508" in {d.code for d in result.diagnostics}

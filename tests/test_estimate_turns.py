@@ -2,14 +2,17 @@
 
 from __future__ import annotations
 
+import json
 import math
 
 import pytest
+from backend_helpers import profile
 
 from compiler.coverage.turns import u_turn_length
 from compiler.frames import WorkingFrame
 from compiler.ir import ElementKind
 from compiler.passes.estimate import _inner_ends, _turning_extra
+from compiler.pipeline import LintOptions, lint_bytes
 
 ORIGIN = (131.75, 42.95)
 
@@ -43,3 +46,21 @@ def test_a_right_angle_is_flown_left_straight_left() -> None:
 def test_points_give_no_heading() -> None:
     assert _inner_ends(ElementKind.POINT, [1.0, 2.0]) == (None, None)
     assert _inner_ends(ElementKind.LINE_STRING, [[0, 0], [1, 1], [2, 2]]) == ([1, 1], [1, 1])
+
+
+def test_a_position_off_the_globe_is_a_finding_not_a_crash() -> None:
+    # Two tracks in a row, the first ending beyond ±90°: no plane is centred there.
+    doc = {
+        "type": "GeometryCollection",
+        "velocity": 1.5,
+        "up": -3,
+        "geometries": [
+            {"type": "LineString", "coordinates": [[131.75, 42.95], [131.76, 95.0]]},
+            {"type": "LineString", "coordinates": [[131.77, 42.95], [131.78, 42.96]]},
+        ],
+    }
+    for target in ("lauv", "remus100"):
+        result = lint_bytes(
+            "m.geojson", json.dumps(doc).encode(), LintOptions(profile=profile(target))
+        )
+        assert "AUV204" in {d.code for d in result.diagnostics}

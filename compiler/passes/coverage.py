@@ -112,7 +112,17 @@ def plan_coverage(mission: Mission, ctx: PassContext) -> tuple[Mission, list[Dia
                 )
             )
         result = _plan_element(survey)
-        if result is not None:
+        if isinstance(result, _Unplannable):
+            out.append(
+                rules.AREA_NOT_PLANNABLE.at(
+                    element.pointer,
+                    f"{survey.name} cannot be planned: drawn in metres around it, its outline "
+                    "crosses itself or a hole lies outside it",
+                    help="check the coordinates (a longitude with a wrong sign?); an edge may "
+                    "not cross the antimeridian",
+                )
+            )
+        elif result is not None:
             planned[element.pointer] = result
     if not _has_areas_or_free_order(mission):
         return mission, out  # no forbidden zone to route around, no order to choose
@@ -165,7 +175,7 @@ def _onboard_plan(survey: Survey) -> CoveragePlan:
     return CoveragePlan(survey.pattern, survey.spacing, survey.bearing, True, (), stats)
 
 
-def _plan_element(survey: Survey) -> _Planned | None:
+def _plan_element(survey: Survey) -> _Planned | _Unplannable | None:
     from shapely.geometry import MultiPolygon
 
     from compiler.coverage import assemble
@@ -187,10 +197,11 @@ def _plan_element(survey: Survey) -> _Planned | None:
             continue
         if frame is not None:
             rings = _to_metric(frame, rings)
-        area = Area.from_rings(rings, survey.spacing, survey.radius, survey.swath)
-        if not area.shell.is_valid or any(not h.is_valid for h in area.holes):
-            return None  # the geometry checks report it (AUV2xx)
-        areas.append(area)
+        if not _valid_rings(rings):
+            # Often the geometry checks have reported why (AUV2xx); not always: an edge
+            # across the antimeridian is only a warning there, and a long way round here.
+            return _Unplannable()
+        areas.append(Area.from_rings(rings, survey.spacing, survey.radius, survey.swath))
     if not areas or any(a.free.is_empty for a in areas):
         return None
     patterns = [plan_area(a, survey.pattern, survey.direction) for a in areas]
@@ -278,6 +289,28 @@ def _coverage_plan(planned: _Planned, choice: int) -> tuple[CoveragePlan, list[D
             )
         )
     return plan, found
+
+
+@dataclass(frozen=True)
+class _Unplannable:
+    """An area whose outline is no polygon in the planning frame."""
+
+
+def _valid_rings(rings: list) -> bool:
+    """Whether the rings make a polygon planning can work on: each ring valid, every hole
+    inside the shell and apart from the others (GEOS cannot subtract them otherwise)."""
+    import shapely
+    from shapely.geometry import Polygon
+
+    try:
+        shell = Polygon([(p[0], p[1]) for p in rings[0]])
+        holes = [Polygon([(p[0], p[1]) for p in ring]) for ring in rings[1:]]
+    except (ValueError, TypeError, shapely.errors.GEOSException):
+        return False
+    if not shell.is_valid or any(not h.is_valid for h in holes):
+        return False
+    whole = Polygon(shell.exterior.coords, [h.exterior.coords for h in holes])
+    return bool(whole.is_valid)
 
 
 def _z(element: Element) -> float:

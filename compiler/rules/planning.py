@@ -183,3 +183,25 @@ PLANNED_ON_STATION = Rule(
     ),
     fix="Nothing to do; draw a rectangle without holes if the vehicle should plan the area itself.",
 )
+
+AREA_NOT_PLANNABLE = Rule(
+    code="AUV508",
+    name="area-not-plannable",
+    severity=Severity.ERROR,
+    summary="auvc must plan this survey area, but its outline is no polygon in metres.",
+    what=(
+        "Reports a survey area that auvc plans (the vehicle cannot) whose outline crosses "
+        "itself, or has a hole outside it, once drawn in a metric plane around it: an edge "
+        "across the antimeridian, an area thousands of kilometres wide, or an outline the "
+        "geometry rules (AUV2xx) already report as invalid."
+    ),
+    why=(
+        "No tracks can be laid over it, and sending the outline to a vehicle that cannot plan "
+        "it would leave the survey unflown."
+    ),
+    example=(
+        '{"type": "Polygon", "mode": "SideScanSonar", "polygon_distance": 50,\n'
+        ' "coordinates": [[[131.76, 42.95], [-90.0, 42.95], [131.77, 42.96], [131.76, 42.95]]]}'
+    ),
+    fix="Check the coordinates (a longitude with a wrong sign?) and draw the area as it lies.",
+)
