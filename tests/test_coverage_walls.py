@@ -93,3 +93,18 @@ def test_union_of_edge_adjacent_swaths_keeps_every_piece() -> None:
     seen = swept(legs, 17.16 / 2)
     assert shapely.intersection(seen, area.free).area / area.free.area > 0.9999
     assert math.isclose(measure(area, plan_area(area, "Meander").best)["track_count"], len(legs))
+
+
+def test_a_long_sliver_is_never_swept_across() -> None:
+    # A corner's longitude mistyped (90 for 131.77) drew this 3 400 km sliver; across it a
+    # meander needs 38 000 lines, over the one bound (MAX_TRACKS) that AUV500 checks along
+    # the minimum width, and planning them never finished. It is swept along instead.
+    from shapely.geometry import Polygon
+
+    from compiler.coverage.bounds import MAX_TRACKS
+
+    ring = [(318703.2, 7076.1), (319349.1, 7345.9), (319175.7, 7761.4), (-2982274.4, 697121.6)]
+    area = Area(Polygon(ring), (), 50.0, 5.0, 60.0)
+    directions = meander.sweep_directions(area)
+    assert directions
+    assert all(meander._lines_across(ring, d, 50.0) <= MAX_TRACKS for d in directions)

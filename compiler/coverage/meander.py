@@ -56,7 +56,7 @@ import shapely
 from shapely.geometry import LineString, box
 
 from compiler.coverage import walls
-from compiler.coverage.bounds import convex_hull
+from compiler.coverage.bounds import MAX_TRACKS, convex_hull
 from compiler.coverage.geometry import (
     TRACK,
     TURN,
@@ -151,8 +151,19 @@ def sweep_directions(area: Area, *, keep: int = 2) -> list[float]:
             break
     if not seen:
         return [0.0]
-    scored = sorted(seen, key=lambda d: _estimate(area, d))
+    # A direction that needs more lines than the bound would never finish planning (a
+    # long sliver swept across); the minimum-width one is within it when AUV500 is not.
+    within = [d for d in seen if _lines_across(hull, d, area.spacing) <= MAX_TRACKS]
+    candidates = within or [min(seen, key=lambda d: _lines_across(hull, d, area.spacing))]
+    scored = sorted(candidates, key=lambda d: _estimate(area, d))
     return scored[:keep]
+
+
+def _lines_across(hull: list[tuple[float, float]], direction: float, spacing: float) -> int:
+    """How many lines a meander along ``direction`` lays over the hull (its extent across)."""
+    nx, ny = -math.sin(direction), math.cos(direction)
+    offsets = [x * nx + y * ny for x, y in hull]
+    return math.ceil((max(offsets) - min(offsets)) / spacing)
 
 
 def _estimate(area: Area, direction: float) -> float:
@@ -253,6 +264,15 @@ def _across(area: Area, free: object, cell: tuple[Track, ...]) -> Layout | None:
     if not blocked:
         return None
     w, r = area.spacing, area.radius
+    u = u_turn_length(w, r)
+    own = sum(t.length for t in cell) + (len(cell) - 1) * u + blocked * w + 2 * u
+    lo = min(min(t.a, t.raw[0]) for t in cell)
+    hi = max(max(t.b, t.raw[1]) for t in cell)
+    # Both ways need about area / spacing of track; what differs is the turns. More lines at
+    # right angles than this cannot come out cheaper (and a long cell would need thousands).
+    lines = math.ceil((hi - lo) / w)
+    if lines > len(cell) + (blocked * w + 2 * u) / u + 2:
+        return None
     # The strips as far as the tracks reach (past their clipped span where a sloping edge
     # needed it) or the line does (up to a hole the track stops short of).
     region = union(
@@ -267,8 +287,6 @@ def _across(area: Area, free: object, cell: tuple[Track, ...]) -> Layout | None:
     sub_tracks = [t for c in sub.cells for t in c]
     if sub.passes or any(t.hole_a or t.hole_b for t in sub_tracks):
         return None
-    u = u_turn_length(w, r)
-    own = sum(t.length for t in cell) + (len(cell) - 1) * u + blocked * w + 2 * u
     other = sum(t.length for t in sub_tracks) + (len(sub_tracks) - 1) * u
     other += (len(sub.cells) - 1) * 2 * u  # its own cells are joined too
     if other >= own:
