@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import shapely
 
 from compiler.coverage import assemble, hooks, meander, order
-from compiler.coverage.geometry import JOIN, TRACK, TRANSIT, TURN, Area, Variant, union
+from compiler.coverage.geometry import GRID, JOIN, TRACK, TRANSIT, TURN, Area, Variant, union
 from compiler.coverage.routing import Zones
 
 PATTERNS = ("Meander", "Zigzag", "ConvergingSpiral", "DivergingSpiral")
@@ -170,7 +170,13 @@ def swept(legs: list, half: float) -> object:
 def _covered(free: object, legs: list, half: float) -> float:
     if not legs:
         return 0.0
-    return float(shapely.area(shapely.intersection(swept(legs, half), free)))
+    seen = swept(legs, half)
+    try:
+        return float(shapely.area(shapely.intersection(seen, free)))
+    except shapely.errors.GEOSException:
+        # The gridded union can meet the free area's float edges badly; on the same grid
+        # the overlay is exact.
+        return float(shapely.area(shapely.intersection(seen, free, grid_size=GRID)))
 
 
 def _distinct(points: tuple) -> list:
