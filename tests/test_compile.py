@@ -192,3 +192,14 @@ def test_an_area_that_is_no_polygon_in_metres_is_a_finding_not_a_crash() -> None
     result = compile_text(doc, "generic")
     assert not result.outputs
     assert "AUV508" in {d.code for d in result.diagnostics}
+
+
+def test_a_point_off_the_globe_after_a_planned_area_is_a_finding_not_a_crash() -> None:
+    # The recovery point's latitude mistyped as 180: the transits between elements must
+    # not be routed through a plane where it lies at infinity.
+    doc = json.loads((EXAMPLES / "anchorage_exclusion_zone.geojson").read_text())
+    doc["geometries"][2]["coordinates"][1] = 180.0
+    for target in ("generic", "remus100"):
+        result = compile_text(doc, target)
+        assert not result.outputs
+        assert "AUV204" in {d.code for d in result.diagnostics}

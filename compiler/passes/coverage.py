@@ -417,6 +417,8 @@ class _Sequencer:
             return
         metric = self._metric([(float(p[0]), float(p[1])) for p in wanted])
         for (pointer, k, which), xy in zip(slots, metric, strict=True):
+            if not all(math.isfinite(c) for c in xy):
+                continue  # a position off the globe (AUV204): where it is stays unknown
             opt = self.options[pointer][k]
             opt = replace(opt, start=xy) if which == "start" else replace(opt, end=xy)
             self.options[pointer][k] = opt
