@@ -218,6 +218,16 @@ def _projected(name: str) -> Frame | FrameProblem:
     return Frame(name, "projected", None, definition, warning)
 
 
+def on_globe(position: Sequence[float]) -> bool:
+    """Whether a WGS84 position can be projected: latitude within ±90°, longitude within
+    ±540° (unwrapped across the antimeridian); NaN and infinities are not."""
+    try:
+        lon, lat = float(position[0]), float(position[1])
+    except (IndexError, TypeError, ValueError):
+        return False
+    return -90.0 <= lat <= 90.0 and -540.0 <= lon <= 540.0
+
+
 @dataclass(frozen=True)
 class WorkingFrame:
     """A metric plane for geometry: azimuthal equidistant around the mission's centre."""
@@ -229,7 +239,7 @@ class WorkingFrame:
         """Centred on the middle of the WGS84 positions' bounding box."""
         # Positions off the globe (a latitude beyond ±90°, reported by the geometry checks)
         # cannot centre a projection: they are left out.
-        positions = [p for p in positions if -90.0 <= p[1] <= 90.0 and -540.0 <= p[0] <= 540.0]
+        positions = [p for p in positions if on_globe(p)]
         if not positions:
             return cls((0.0, 0.0))
         lons = [p[0] for p in positions]

@@ -92,28 +92,18 @@ def _turning_extra(
     of ``leaving`` (two positions: before, end) to the pose at the start of ``entering``
     (start, after), in an azimuthal equidistant plane at the transit's start."""
     from compiler.coverage.turns import dubins_length, heading_of
-    from compiler.frames import WorkingFrame
+    from compiler.frames import WorkingFrame, on_globe
 
     positions = [*leaving, *entering]
-    if not all(_on_globe(p) for p in positions):
+    if not all(on_globe(p) for p in positions):
         return 0.0  # reported by the geometry checks (AUV204); no plane is centred there
     frame = WorkingFrame((float(leaving[1][0]), float(leaving[1][1])))
-    before, end, start, after = (
-        (p[0], p[1]) for p in frame.to_metric([leaving[0], leaving[1], entering[0], entering[1]])
-    )
+    before, end, start, after = ((p[0], p[1]) for p in frame.to_metric(positions))
     if math.dist(before, end) < 1e-6 or math.dist(start, after) < 1e-6:
         return 0.0
     a = (end[0], end[1], heading_of(before, end))
     b = (start[0], start[1], heading_of(start, after))
     return max(0.0, dubins_length(a, b, radius) - math.dist(end, start))
-
-
-def _on_globe(p: Sequence[float]) -> bool:
-    try:
-        lon, lat = float(p[0]), float(p[1])
-    except (IndexError, TypeError, ValueError):
-        return False
-    return math.isfinite(lon) and -180.0 <= lon <= 180.0 and -90.0 <= lat <= 90.0
 
 
 def _inner_ends(kind: ElementKind, coords: Any) -> tuple[Any, Any]:
