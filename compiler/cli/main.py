@@ -1037,6 +1037,20 @@ def main(argv: list[str] | None = None) -> int:
 def _main(argv: list[str] | None) -> int:
     given = sys.argv[1:] if argv is None else argv
     verb = _requested_verb(given)
+    if verb is None:
+        return _run_parser(given, None)
+    # Every verb defines auvc's dataclasses; their generated methods come from the
+    # bytecode cache instead of being compiled in every run (compiler/codecache.py).
+    from compiler import codecache
+
+    codecache.install()
+    try:
+        return _run_parser(given, verb)
+    finally:
+        codecache.save()
+
+
+def _run_parser(given: list[str], verb: str | None) -> int:
     # No verb (``auvc --help``, ``auvc --version``, a typo): the verb list is all argparse
     # needs, so no verb's arguments are built and nothing they import is loaded.
     parser = build_parser(
