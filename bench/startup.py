@@ -14,10 +14,13 @@ without the language server starts it:
 
 Each figure is the median wall time, and the median CPU time (user + system of the
 child), of several runs after one warm-up run (the page cache and the bytecode caches are
-then warm, as after ``pip install``). The runs of bare Python and of each checkout take
-turns, so a machine shared with other work slows all of them alike and the ratios stay
-comparable; CPU time is the steadier of the two figures there. The commands run
-``python -m compiler.cli.main`` in the checkout, with ``PYTHONPATH`` set to it.
+then warm, as after ``pip install``; so is auvc's run cache, ``compiler/runcache.py``, as
+after any earlier run). One more row measures lint with that run cache deleted before each
+run: what the first run after an install or an upgrade costs. The runs of bare Python
+and of each checkout take turns, so a machine shared with other work slows all of them
+alike and the ratios stay comparable; CPU time is the steadier of the two figures there.
+The commands run ``python -m compiler.cli.main`` in the checkout, with ``PYTHONPATH`` set
+to it.
 ``python -X importtime -m compiler.cli.main lint FILE`` shows where the time goes.
 
 Not a test: nothing here asserts a threshold.
@@ -41,9 +44,13 @@ POPOV = ROOT / "examples" / "popov_island.geojson"
 BARE = "python -c 'import json'"
 
 
-def _run(argv: list[str], env: dict[str, str]) -> tuple[float, float]:
+def _run(argv: list[str], env: dict[str, str], *, cold: bool = False) -> tuple[float, float]:
     """Wall and CPU seconds of one run of ``argv``, in the checkout ``env`` names (``-m``
-    puts the working directory before ``PYTHONPATH`` on the path)."""
+    puts the working directory before ``PYTHONPATH`` on the path); ``cold``: with the run
+    cache deleted first."""
+    if cold:
+        for stale in Path(env["PYTHONPYCACHEPREFIX"]).rglob("auvc-runcache.*"):
+            stale.unlink()
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     subprocess.run(argv, env=env, cwd=env["PYTHONPATH"], capture_output=True, check=False)
@@ -63,24 +70,25 @@ def _environment(tree: Path, cache: str) -> dict[str, str]:
     return env
 
 
-def _commands(out: str) -> list[tuple[str, list[str], str]]:
+def _commands(out: str) -> list[tuple[str, list[str], str, bool]]:
+    """(label, argv, goal, cold) for each row."""
     auvc = ["-m", "compiler.cli.main"]
+    small = [*auvc, "lint", "--isolated", str(SMALL)]
     return [
-        ("auvc --help", [*auvc, "--help"], "<= 3x"),
-        (
-            f"auvc lint {SMALL.name} ({SMALL.stat().st_size} B)",
-            [*auvc, "lint", "--isolated", str(SMALL)],
-            "<= 5x",
-        ),
+        ("auvc --help", [*auvc, "--help"], "<= 3x", False),
+        (f"auvc lint {SMALL.name} ({SMALL.stat().st_size} B)", small, "<= 5x", False),
+        ("  the same, first run (no run cache)", small, "", True),
         (
             f"auvc lint {POPOV.name} ({POPOV.stat().st_size} B)",
             [*auvc, "lint", "--isolated", str(POPOV)],
             "",
+            False,
         ),
         (
             "auvc compile popov_island --target lauv",
             [*auvc, "compile", str(POPOV), "--target", "lauv", "-o", out, "--isolated"],
             "<= 600 ms",
+            False,
         ),
     ]
 
@@ -97,7 +105,7 @@ def main() -> None:
         envs = [_environment(tree, f"{scratch}/pyc") for tree in trees]
         bare_argv = [sys.executable, "-c", "import json"]
         print(f"{'command':<42} {'checkout':<22} {'wall':>9} {'ratio':>6} {'CPU':>9} {'ratio':>6}")
-        for label, argv, goal in _commands(f"{scratch}/out"):
+        for label, argv, goal, cold in _commands(f"{scratch}/out"):
             command = [sys.executable, *argv]
             for env in (envs[0], *envs):  # warm-up: bytecode caches and page cache
                 _run(command, env)
@@ -106,7 +114,7 @@ def main() -> None:
             for _ in range(args.runs):
                 bare.append(_run(bare_argv, envs[0]))
                 for i, env in enumerate(envs):
-                    timed[i].append(_run(command, env))
+                    timed[i].append(_run(command, env, cold=cold))
             bare_wall = statistics.median(w for w, _ in bare)
             bare_cpu = statistics.median(c for _, c in bare)
             for tree, samples in zip(trees, timed, strict=True):

@@ -27,13 +27,13 @@ import json
 import os
 import re
 import stat
-import tomllib
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, TypeVar
 
 from compiler import pointer as jp
+from compiler import runcache
 from compiler.diagnostics import Diagnostic, Severity, Span
 from compiler.resources import data_dir, grammar_file
 from compiler.rules import Rule
@@ -613,7 +613,7 @@ class _Loader:
                 ).with_span(file.result.source.span(exc.offset, min(exc.offset + 1, len(text))))
             )
             return file
-        except tomllib.TOMLDecodeError as exc:
+        except toml_input.TOMLDecodeError as exc:
             message, offset = _toml_error(str(exc), file.result.source)
             file.result.diagnostics.append(
                 rules.INVALID_PROFILE.at(
@@ -799,11 +799,19 @@ class _Problem:
 
 
 def _schema_problems(data: dict[str, Any]) -> list[_Problem]:
-    schema = json.loads(grammar_file(SCHEMA_FILE).read_text(encoding="utf-8"))
+    text = grammar_file(SCHEMA_FILE).read_text(encoding="utf-8")
+    # The command line remembers which profile values the validator accepted, so loading
+    # an unchanged profile does not import jsonschema_rs (compiler.runcache).
+    key = runcache.verdict_key("jsonschema_rs", text, data)
+    if key is not None and runcache.lookup("valid", key) is True:
+        return []
+    schema = json.loads(text)
     try:
         import jsonschema_rs
 
         if jsonschema_rs.validator_for(schema).is_valid(data):
+            if key is not None:
+                runcache.remember("valid", key, True)
             return []
     except Exception:
         pass  # e.g. a TOML date it cannot convert: the reference validator explains

@@ -14,11 +14,14 @@ This module must not read files, print, or know what a profile or configuration 
 
 from __future__ import annotations
 
+import contextlib
+import marshal
 import math
 import re
-import tomllib
 from collections.abc import Iterator
 from typing import Any
+
+from compiler import runcache
 
 MAX_DEPTH = 8  # arrays and tables inside one value; real profiles need 4
 INT_MIN, INT_MAX = -(2**63), 2**63 - 1  # TOML integers are 64-bit (toml.io, v1.0.0)
@@ -46,19 +49,42 @@ class HugeNumber(ValueError):
 def parse(text: str) -> dict[str, Any]:
     """``tomllib.loads(text)``; ``TooDeep`` instead of deep recursion, ``HugeNumber``
     for an integer Python refuses to convert (over 4 300 digits), ``TOMLDecodeError``
-    for bad syntax."""
+    for bad syntax.
+
+    A text parsed by an earlier run of the command line comes from its cache
+    (``compiler.runcache``), as a fresh copy, without importing ``tomllib``."""
+    cached = runcache.lookup("toml", text)
+    if isinstance(cached, bytes):
+        data: dict[str, Any] = marshal.loads(cached)
+        return data
     deep = _too_deep_at(text)
     if deep is not None:
         raise TooDeep(deep)
+    import tomllib
+
     try:
-        return tomllib.loads(text)
+        data = tomllib.loads(text)
     except RecursionError:  # the scan above missed a nesting form: still a finding
         raise TooDeep(0) from None
-    except tomllib.TOMLDecodeError:
+    except tomllib.TOMLDecodeError:  # a ValueError too, but not one of the next kind
         raise
     except ValueError:  # int(): "Exceeds the limit (4300 digits) for integer string …"
         digits = _HUGE.search(text)
         raise HugeNumber(digits.start() if digits else 0) from None
+    if runcache.installed() is not None:
+        with contextlib.suppress(ValueError):  # a date or time: marshal cannot keep it
+            runcache.remember("toml", text, marshal.dumps(data))
+    return data
+
+
+def __getattr__(name: str) -> Any:
+    # ``except toml_input.TOMLDecodeError`` names tomllib's class only once a parse
+    # failed, so a run whose texts all come from the cache never imports tomllib.
+    if name == "TOMLDecodeError":
+        import tomllib
+
+        return tomllib.TOMLDecodeError
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def _too_deep_at(text: str) -> int | None:

@@ -111,15 +111,13 @@ def _read_text(path: Path) -> str:
 
 
 def _parse(path: Path, text: str) -> dict[str, Any]:
-    import tomllib
-
     from compiler import toml_input
 
     try:
         return toml_input.parse(text)
     except (toml_input.TooDeep, toml_input.HugeNumber) as error:
         raise ConfigError(f"{path}: {error}; a configuration holds lists of strings") from None
-    except tomllib.TOMLDecodeError as error:
+    except toml_input.TOMLDecodeError as error:
         # tomllib's message names the line and column and quotes nothing of the file.
         raise ConfigError(f"{path}: invalid TOML: {error}") from None
 

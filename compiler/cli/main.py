@@ -1039,15 +1039,17 @@ def _main(argv: list[str] | None) -> int:
     verb = _requested_verb(given)
     if verb is None:
         return _run_parser(given, None)
-    # Every verb defines auvc's dataclasses; their generated methods come from the
-    # bytecode cache instead of being compiled in every run (compiler/codecache.py).
-    from compiler import codecache
+    # Every verb defines auvc's dataclasses and loads a profile: their generated methods,
+    # the profile's parse and its schema verdict come from the cache of earlier runs
+    # instead of being redone (compiler/runcache.py).
+    from compiler import runcache
 
-    codecache.install()
+    runcache.install()
     try:
         return _run_parser(given, verb)
     finally:
-        codecache.save()
+        runcache.save()
+        runcache.uninstall()  # a caller of main() in-process (tests) gets Python back
 
 
 def _run_parser(given: list[str], verb: str | None) -> int:

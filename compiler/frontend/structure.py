@@ -3,6 +3,10 @@
 ``grammars/auvgeojson.schema.json`` (JSON Schema 2020-12) is the definition of the
 structure. A validator compiled from it once per process (``jsonschema_rs``, in Rust)
 answers ``is_valid`` far faster than ``json.loads``, so a clean file pays almost nothing.
+A small document is first put to the same schema generated as Python code
+(``_mission_schema``, written by ``schema_codegen``): a clean small file then never loads
+``jsonschema_rs``, whose import is the larger cost of a short ``auvc lint``. Only that
+code's "valid" is taken; ``jsonschema_rs`` judges and explains everything else.
 Only an invalid file is explained: the invalid subtrees are found with validators for
 the schema's own ``$defs`` (containers hollowed out, coordinates bisected), their errors
 are attributed to the GeoJSON object they concern (a geometry, a Feature, a Feature's
@@ -44,6 +48,9 @@ if TYPE_CHECKING:
     import jsonschema_rs
 
 SCHEMA_FILE = "auvgeojson.schema.json"
+# Up to this size the Python validator answers faster than jsonschema_rs loads (17 ms):
+# 0.3 ms for 2 KB, 16 ms for 220 KB of positions (bench/startup.py, schema_codegen.py).
+FAST_PATH_CHARACTERS = 64 * 1024
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -131,12 +138,12 @@ def check_structure(source: Source, value: Any, *, duplicates: bool) -> Structur
     if duplicates:
         diagnostics += _duplicate_members(source)
     try:
-        explained, invalid = _validate(value)
+        explained, invalid = _validate(value, len(source.text))
     except UnicodeEncodeError:
         # A lone surrogate ("\\udfaa") is a legal JSON escape but not Unicode, and the
         # Rust validator cannot take it. No keyword of the schema depends on the code point
         # itself, so the verdict is that of the same value with U+FFFD in its place.
-        explained, invalid = _validate(_without_lone_surrogates(value))
+        explained, invalid = _validate(_without_lone_surrogates(value), len(source.text))
     diagnostics += explained
     diagnostics += _shadowed_settings(value)
     if "depth_m" in source.text or "altitude_m" in source.text:  # plans, mostly
@@ -212,7 +219,18 @@ def owner_of(document: Any, pointer: str) -> str:
     return owner
 
 
-def _validate(value: Any) -> tuple[list[Diagnostic], set[str]]:
+def _validate(value: Any, size: int) -> tuple[list[Diagnostic], set[str]]:
+    # A small document is first put to the schema compiled as Python (schema_codegen.py):
+    # a valid one then never loads jsonschema_rs. Its "no" is not trusted to be the
+    # schema's: the compiled validator judges, and explains.
+    if size <= FAST_PATH_CHARACTERS:
+        from compiler.frontend import _mission_schema
+
+        try:
+            if _mission_schema.is_valid(value):
+                return [], set()
+        except RecursionError:  # a few frames per level: deep nesting is the judge's
+            pass
     if schema_validator().is_valid(value):
         return [], set()
     return _explain(value)

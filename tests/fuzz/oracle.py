@@ -1,6 +1,8 @@
 """Run one input through every verb in-process (lint, explain, convert, check, port and
 compile) and check the property every input must satisfy: exit status 0, 1 or 2; no "internal error"; no traceback; under 10 s and 1 GB;
-no file written outside ``-o``; the input's bytes unchanged.
+no file written outside ``-o``; the input's bytes unchanged; and, for an input that is
+JSON, the mission schema's generated Python code and jsonschema_rs give one verdict (the
+structure check trusts the first one's "valid", compiler/frontend/structure.py).
 
 Each verb runs as ``compiler.cli.main.main(argv)`` with its output captured, in a fresh
 working directory holding only the input, so a stray write is seen as a file that should
@@ -12,6 +14,8 @@ from __future__ import annotations
 
 import contextlib
 import io
+import json
+import math
 import os
 import resource
 import signal
@@ -150,9 +154,44 @@ def check(
         )
         if stray:
             failures.append(Failure(("*",), "files written outside -o", "\n".join(stray)))
+    failures += _schema_verdicts(data)
     if _peak_rss_bytes() > MEMORY_LIMIT_BYTES:
         failures.append(Failure(("*",), f"peak memory {_peak_rss_bytes() >> 20} MiB > 1 GiB"))
     return failures
+
+
+def _schema_verdicts(data: bytes) -> list[Failure]:
+    from compiler.frontend import _mission_schema
+    from compiler.frontend.structure import _without_lone_surrogates, schema_validator
+
+    try:
+        value = json.loads(data)
+        fast = _mission_schema.is_valid(value)
+    except (ValueError, UnicodeDecodeError, RecursionError):
+        return []  # not JSON, or too deep for the fast path: jsonschema_rs alone judges
+    if not finite(value):
+        return []  # the numbers check stops the file first (AUV031, AUV200)
+    try:
+        judge = schema_validator().is_valid(value)
+    except UnicodeEncodeError:
+        judge = schema_validator().is_valid(_without_lone_surrogates(value))
+    if fast == judge:
+        return []
+    return [Failure(("schema",), f"generated schema code says {fast}, jsonschema_rs {judge}")]
+
+
+def finite(value: object) -> bool:
+    """No inf or NaN anywhere inside a JSON value (one loop: any depth)."""
+    stack = [value]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, float) and not math.isfinite(item):
+            return False
+        if isinstance(item, list):
+            stack.extend(item)
+        elif isinstance(item, dict):
+            stack.extend(item.values())
+    return True
 
 
 def _judge(run: Run) -> list[Failure]:

@@ -1,9 +1,11 @@
-"""The bytecode cache of auvc's dataclass methods (compiler/codecache.py).
+"""What the command line keeps between runs (compiler/runcache.py).
 
 What must hold: a class built from the cache has the very methods Python would compile
-(same code, same behaviour); a second run compiles nothing; the cache is written only where
-and when Python writes bytecode; a corrupt or unwritable cache costs time, never a run;
-classes outside the package are left to Python.
+(same code, same behaviour); a second run compiles, parses and validates nothing it did
+before, so a clean small lint loads neither jsonschema_rs nor tomllib; a remembered TOML
+table is a fresh copy; a rejection is never remembered; the cache is written only where
+and when Python writes bytecode; a corrupt, foreign or unwritable cache costs time, never a
+run; classes outside the package are left to Python; without ``install`` nothing changes.
 """
 
 from __future__ import annotations
@@ -20,7 +22,8 @@ from pathlib import Path
 
 import pytest
 
-from compiler import codecache
+from compiler import runcache, toml_input
+from compiler.profiles import load_profile
 
 ROOT = Path(__file__).resolve().parents[1]
 SMALL = ROOT / "examples" / "sidescan_lines.geojson"
@@ -29,10 +32,11 @@ SMALL = ROOT / "examples" / "sidescan_lines.geojson"
 # generated method's code, marshalled, so two runs can be compared byte for byte.
 _PROBE = """
 import dataclasses, json, marshal, sys
-from compiler import codecache
-cache = codecache.install()
+from compiler import runcache
+runcache.install()
+cache = runcache.method_exec()
 import compiler.diagnostics, compiler.ir, compiler.profiles, compiler.pipeline
-codecache.save()
+runcache.save()
 methods = {}
 for name in ("compiler.diagnostics", "compiler.ir", "compiler.profiles", "compiler.pipeline"):
     for attr, cls in vars(sys.modules[name]).items():
@@ -42,7 +46,7 @@ for name in ("compiler.diagnostics", "compiler.ir", "compiler.profiles", "compil
                 if function is not None and hasattr(function, "__code__"):
                     methods[f"{name}.{attr}.{method}"] = marshal.dumps(function.__code__).hex()
 print(json.dumps({"hits": cache.hits, "misses": cache.misses, "methods": methods,
-                  "path": str(codecache.cache_path())}))
+                  "path": str(runcache.cache_path())}))
 """
 
 
@@ -84,7 +88,7 @@ def test_a_second_run_compiles_nothing_and_gets_the_same_methods(tmp_path: Path)
 def test_nothing_is_written_where_python_writes_no_bytecode(tmp_path: Path) -> None:
     result = _probe(_environment(tmp_path, write=False))
     assert result["misses"] > 100
-    assert not list(tmp_path.rglob("dataclass-methods.*"))
+    assert not list(tmp_path.rglob("auvc-runcache.*"))
 
 
 def test_a_corrupt_cache_is_a_miss_and_is_rewritten(tmp_path: Path) -> None:
@@ -108,7 +112,7 @@ def test_the_command_line_uses_the_cache_and_prints_the_same(tmp_path: Path) -> 
     ]
     assert [r.returncode for r in runs] == [0, 0]
     assert runs[0].stdout == runs[1].stdout and "All checks passed" in runs[0].stdout
-    assert len(list(tmp_path.rglob("dataclass-methods.*.marshal"))) == 1
+    assert len(list(tmp_path.rglob("auvc-runcache.*.marshal"))) == 1
     assert not list(tmp_path.rglob("*.tmp"))
 
 
@@ -133,32 +137,35 @@ def _define(module_name: str, monkeypatch: pytest.MonkeyPatch) -> type:
 
 
 @pytest.fixture
-def cache() -> Iterator[codecache.MethodCache]:
-    was_installed = codecache.installed() is not None
-    yield codecache.install()
+def cache() -> Iterator[runcache.MethodExec]:
+    was_installed = runcache.installed() is not None
+    runcache.install()
+    hook = runcache.method_exec()
+    assert hook is not None
+    yield hook
     if not was_installed:
-        codecache.uninstall()
+        runcache.uninstall()
 
 
 def test_classes_outside_the_package_are_left_to_python(
-    cache: codecache.MethodCache, monkeypatch: pytest.MonkeyPatch
+    cache: runcache.MethodExec, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    before = (dict(cache.codes), cache.hits, cache.misses)
+    before = (dict(cache.cache.tables["methods"]), cache.hits, cache.misses)
     leg = _define("elsewhere.records", monkeypatch)
     assert leg(1.0) == leg(1.0) and repr(leg(2.0)) == "Leg(depth=2.0, speed=1.5, names=())"
-    assert (dict(cache.codes), cache.hits, cache.misses) == before
+    assert (dict(cache.cache.tables["methods"]), cache.hits, cache.misses) == before
 
 
 def test_a_cached_class_behaves_as_one_python_compiled(
-    cache: codecache.MethodCache, monkeypatch: pytest.MonkeyPatch
+    cache: runcache.MethodExec, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """The same class text through the cache (a miss, then a hit), through the builtin
     ``exec`` alone, and passed through the installed cache as another package's."""
     misses = cache.misses
-    first = _define("compiler.codecache_probe", monkeypatch)
+    first = _define("compiler.runcache_probe", monkeypatch)
     assert cache.misses > misses
     hits = cache.hits
-    cached = _define("compiler.codecache_probe", monkeypatch)
+    cached = _define("compiler.runcache_probe", monkeypatch)
     assert cache.hits > hits
     with monkeypatch.context() as without_cache:
         without_cache.delattr(dataclasses, "exec")
@@ -176,13 +183,117 @@ def test_a_cached_class_behaves_as_one_python_compiled(
 
 
 def test_an_unwritable_cache_is_no_error(
-    cache: codecache.MethodCache, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+    cache: runcache.MethodExec, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     blocker = tmp_path / "a-file"
     blocker.write_text("not a directory", encoding="utf-8")
-    monkeypatch.setattr(cache, "path", blocker / "dataclass-methods.marshal")
-    monkeypatch.setattr(cache, "unsaved", True)
+    monkeypatch.setattr(cache.cache, "path", blocker / "auvc-runcache.marshal")
+    monkeypatch.setattr(cache.cache, "unsaved", True)
     monkeypatch.setattr(sys, "dont_write_bytecode", False)
-    codecache.save()  # NotADirectoryError inside: swallowed, tried again next run
-    assert cache.unsaved
+    runcache.save()  # NotADirectoryError inside: swallowed, tried again next run
+    assert cache.cache.unsaved
     assert blocker.read_text(encoding="utf-8") == "not a directory"
+
+
+def test_a_cache_another_interpreter_wrote_is_discarded(tmp_path: Path) -> None:
+    env = _environment(tmp_path)
+    path = Path(str(_probe(env)["path"]))
+    magic, _version, tables = marshal.loads(path.read_bytes())
+    path.write_bytes(marshal.dumps((magic, "3.11.0 (another build)", tables)))
+    assert _probe(env)["misses"] > 100
+
+
+_TOML = 'name = "probe"\n[limits]\nmax_depth = 100.0\nmodes = ["Auto", "Photo"]\n'
+
+
+def test_a_remembered_toml_table_is_a_fresh_copy(cache: runcache.MethodExec) -> None:
+    tables = cache.cache.tables["toml"]
+    tables.pop(_TOML, None)
+    first = toml_input.parse(_TOML)
+    assert _TOML in tables
+    first["limits"]["max_depth"] = -1.0  # a caller may change what it was given
+    second = toml_input.parse(_TOML)
+    assert second == {"name": "probe", "limits": {"max_depth": 100.0, "modes": ["Auto", "Photo"]}}
+    assert second is not first
+
+
+def test_what_marshal_cannot_keep_and_what_fails_is_not_remembered(
+    cache: runcache.MethodExec,
+) -> None:
+    tables = cache.cache.tables["toml"]
+    dated = "date = 2026-12-17T10:00:00Z\n"
+    assert toml_input.parse(dated)["date"].year == 2026
+    assert dated not in tables
+    for broken in ("a = [1,\n", "a = " + "[" * 20 + "]" * 20 + "\n"):
+        with pytest.raises((toml_input.TOMLDecodeError, toml_input.TooDeep)):
+            toml_input.parse(broken)
+        assert broken not in tables
+
+
+def test_a_profile_verdict_is_remembered_and_a_rejection_never(
+    cache: runcache.MethodExec, tmp_path: Path
+) -> None:
+    verdicts = cache.cache.tables["valid"]
+    verdicts.clear()
+    profile, diagnostics = load_profile("generic")
+    assert profile is not None and not diagnostics
+    assert len(verdicts) == 1
+    broken = tmp_path / "broken.toml"
+    broken.write_text('extends = "generic"\nname = "broken"\n[limits]\nmax_depth = "deep"\n')
+    for _ in range(2):  # the second load is not answered from the cache
+        profile, diagnostics = load_profile(str(broken))
+        assert profile is None and any(d.code.startswith("AUV44") for d in diagnostics)
+    assert len(verdicts) == 1
+
+
+def test_nothing_is_kept_without_install() -> None:
+    if runcache.installed() is not None:
+        pytest.skip("an earlier test of this process installed the cache")
+    assert runcache.lookup("toml", _TOML) is None
+    assert runcache.verdict_key("jsonschema_rs", "schema", {"a": 1}) is None
+    toml_input.parse(_TOML)
+    assert runcache.installed() is None
+
+
+def test_a_clean_small_lint_loads_neither_validator_nor_toml_parser(tmp_path: Path) -> None:
+    """The point of it all: what a second ``auvc lint`` of a small clean file imports."""
+    probe = (
+        "import contextlib, io, json, sys\n"
+        "from compiler.cli.main import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        f"    code = main(['lint', '--isolated', {str(SMALL)!r}])\n"
+        "print(json.dumps([code, sorted(m for m in sys.modules if m.split('.')[0] in "
+        "('jsonschema_rs', 'tomllib', 'email', 'socket'))]))\n"
+    )
+    env = _environment(tmp_path)
+    runs = [
+        json.loads(
+            subprocess.run(
+                [sys.executable, "-c", probe],
+                env=env,
+                cwd=ROOT,
+                capture_output=True,
+                text=True,
+                timeout=120,
+                check=True,
+            ).stdout
+        )
+        for _ in range(2)
+    ]
+    assert runs[0][0] == runs[1][0] == 0
+    assert "jsonschema_rs" in runs[0][1] and "tomllib" in runs[0][1]  # the first run's work
+    assert runs[1][1] == []
+
+
+def test_a_table_past_its_bound_keeps_what_the_run_used(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    stale = {f"old {i}": b"x" for i in range(runcache._MAX_ENTRIES["toml"] + 1)}
+    cache = runcache.RunCache(tmp_path / "auvc-runcache.marshal", {"toml": stale})
+    assert cache.get("toml", "old 3") == b"x"
+    cache.put("toml", "new", b"y")
+    monkeypatch.setattr(runcache, "installed", lambda: cache)
+    monkeypatch.setattr(sys, "dont_write_bytecode", False)
+    runcache.save()
+    assert not cache.unsaved
+    assert runcache._load(cache.path)["toml"] == {"old 3": b"x", "new": b"y"}
