@@ -799,13 +799,13 @@ class _Problem:
 
 
 def _schema_problems(data: dict[str, Any]) -> list[_Problem]:
-    text = grammar_file(SCHEMA_FILE).read_text(encoding="utf-8")
+    path = grammar_file(SCHEMA_FILE)
     # The command line remembers which profile values the validator accepted, so loading
     # an unchanged profile does not import jsonschema_rs (compiler.runcache).
-    key = runcache.verdict_key("jsonschema_rs", text, data)
+    key = runcache.verdict_key("jsonschema_rs", path, data)
     if key is not None and runcache.lookup("valid", key) is True:
         return []
-    schema = json.loads(text)
+    schema = json.loads(path.read_text(encoding="utf-8"))
     try:
         import jsonschema_rs
 

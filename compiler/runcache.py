@@ -11,14 +11,15 @@ Three tables, in one file:
   its run (``bench/startup.py``; CPython gh-100930 and attrs issue 575 describe the cost).
   ``install`` gives the ``dataclasses`` module a module-level ``exec``, which its calls find
   before the builtin, that takes the code from here.
-- ``valid``: a schema, a validator and a value, as text → that the validator accepted the
+- ``valid``: a schema file, a validator and a value → that the validator accepted the
   value (``verdict_key``). Only "valid" is kept: a rejection is always explained afresh.
 - ``toml``: a TOML text → the table ``tomllib`` parsed from it (``toml_input``).
 
 A hit is what the work returns for that input: code is what ``compile`` gives for the
 text, and the file is discarded whole when another interpreter (a different
 ``sys.version``, whose ``tomllib`` may differ) wrote it; a verdict's key names the
-validator's installed files. The file lies where Python keeps auvc's bytecode (beside
+schema's and the validator's files as Python's bytecode cache names a source (path, size,
+modification time). The file lies where Python keeps auvc's bytecode (beside
 ``compiler/__pycache__``, or under ``PYTHONPYCACHEPREFIX``), is trusted as that bytecode
 is, and is written only when Python writes bytecode (not under ``PYTHONDONTWRITEBYTECODE``
 or ``-B``). A missing, unreadable or corrupt file is a miss, never an error; ``save``
@@ -167,19 +168,29 @@ def remember(table: str, key: str, value: Any) -> None:
         cache.put(table, key, value)
 
 
-def verdict_key(validator: str, *parts: Any) -> str | None:
-    """A ``valid`` key for ``parts`` (schema text, value) judged by the installed module
-    ``validator``: its files' identity and the parts as canonical JSON. None when no cache
-    is installed or a part is not JSON (a TOML date, say): that value is not remembered."""
+def verdict_key(validator: str, schema: Path, value: Any) -> str | None:
+    """A ``valid`` key for ``value`` judged against the schema file ``schema`` by the
+    installed module ``validator``: both files' identity (as Python's bytecode cache knows
+    a source: path, size and modification time) and the value as canonical JSON. None when
+    no cache is installed or the value is not JSON (a TOML date, say): it is then not
+    remembered."""
     if installed() is None:
         return None
-    stamp = _module_stamp(validator)
-    if stamp is None:
+    stamps = (_module_stamp(validator), _file_stamp(schema))
+    if None in stamps:
         return None
     try:
-        return json.dumps([stamp, *parts], sort_keys=True, separators=(",", ":"))
+        return json.dumps([*stamps, value], sort_keys=True, separators=(",", ":"))
     except (TypeError, ValueError):
         return None
+
+
+def _file_stamp(path: Path | str) -> str | None:
+    try:
+        status = os.stat(path)
+    except (OSError, ValueError):
+        return None
+    return f"{path}:{status.st_size}:{status.st_mtime_ns}"
 
 
 def _module_stamp(name: str) -> str | None:
@@ -189,13 +200,10 @@ def _module_stamp(name: str) -> str | None:
 
     try:
         spec = find_spec(name)
-        origin = spec.origin if spec is not None else None
-        if origin is None:
-            return None
-        status = os.stat(origin)
-    except (ImportError, ValueError, OSError):
+    except (ImportError, ValueError):
         return None
-    return f"{origin}:{status.st_size}:{status.st_mtime_ns}"
+    origin = spec.origin if spec is not None else None
+    return _file_stamp(origin) if origin is not None else None
 
 
 # --- the file ----------------------------------------------------------------------------

@@ -22,7 +22,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from compiler.frontend import _mission_schema, schema_codegen
-from compiler.frontend.structure import schema_validator
+from compiler.frontend.structure import load_schema, schema_validator
 from tests.fuzz.campaign import seeds
 from tests.fuzz.mutate import mutant
 from tests.fuzz.oracle import finite
@@ -151,57 +151,22 @@ def test_the_verdicts_agree_on_seeded_mutants_of_the_examples() -> None:
     assert wrong == []
 
 
-# Documents from the mission vocabulary: the right names with values of every JSON kind.
-_NAMES = st.sampled_from(
-    [
-        "type",
-        "coordinates",
-        "geometries",
-        "features",
-        "geometry",
-        "properties",
-        "mode",
-        "velocity",
-        "up",
-        "polygon_mode",
-        "polygon_distance",
-        "polygon_angle",
-        "crs",
-        "origin",
-        "objects",
-        "runtime",
-        "expected",
-        "name",
-        "title",
-        "bbox",
-        "clearance",
-        "order",
-        "when_unknown",
-        "auvc:ignore",
-        "id",
-    ]
-)
-_WORDS = st.sampled_from(
-    [
-        "Point",
-        "MultiPoint",
-        "LineString",
-        "MultiLineString",
-        "Polygon",
-        "MultiPolygon",
-        "GeometryCollection",
-        "Feature",
-        "FeatureCollection",
-        "Auto",
-        "SideScanSonar",
-        "Photo",
-        "Meander",
-        "Local",
-        "EPSG:4326",
-        "",
-        "any",
-    ]
-)
+# Documents from the mission vocabulary, read from the schema itself: the right names and
+# words, with values of every JSON kind.
+def _vocabulary() -> tuple[list[str], list[str]]:
+    schema = load_schema()
+    defs = schema["$defs"]
+    names = {"type", "coordinates", "geometries", "features", "geometry", "properties"}
+    names |= {"crs", "name", "title", "bbox", "id", "auvc:ignore", "runtime", "expected"}
+    names |= set(defs["Settings"]["properties"])
+    words = set(schema["properties"]["type"]["enum"]) | set(defs["GeometryType"]["enum"])
+    words |= set(defs["Mode"]["enum"]) | set(defs["PolygonMode"]["enum"])
+    words |= {"Feature", "FeatureCollection", "Local", "EPSG:4326", "", "any"}
+    return sorted(names), sorted(words)
+
+
+_NAMES = st.sampled_from(_vocabulary()[0])
+_WORDS = st.sampled_from(_vocabulary()[1])
 _SCALARS = st.one_of(
     st.none(),
     st.booleans(),

@@ -19,6 +19,7 @@ import sys
 import types
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -59,9 +60,10 @@ def _environment(prefix: Path, *, write: bool = True) -> dict[str, str]:
     return env
 
 
-def _probe(env: dict[str, str]) -> dict[str, object]:
+def _probe(env: dict[str, str], script: str = _PROBE) -> Any:
+    """What ``script``, run in a fresh interpreter, prints as JSON."""
     done = subprocess.run(
-        [sys.executable, "-c", _PROBE],
+        [sys.executable, "-c", script],
         env=env,
         cwd=ROOT,
         capture_output=True,
@@ -69,8 +71,7 @@ def _probe(env: dict[str, str]) -> dict[str, object]:
         timeout=120,
         check=True,
     )
-    result: dict[str, object] = json.loads(done.stdout)
-    return result
+    return json.loads(done.stdout)
 
 
 def test_a_second_run_compiles_nothing_and_gets_the_same_methods(tmp_path: Path) -> None:
@@ -250,7 +251,7 @@ def test_nothing_is_kept_without_install() -> None:
     if runcache.installed() is not None:
         pytest.skip("an earlier test of this process installed the cache")
     assert runcache.lookup("toml", _TOML) is None
-    assert runcache.verdict_key("jsonschema_rs", "schema", {"a": 1}) is None
+    assert runcache.verdict_key("jsonschema_rs", Path(__file__), {"a": 1}) is None
     toml_input.parse(_TOML)
     assert runcache.installed() is None
 
@@ -266,20 +267,7 @@ def test_a_clean_small_lint_loads_neither_validator_nor_toml_parser(tmp_path: Pa
         "('jsonschema_rs', 'tomllib', 'email', 'socket'))]))\n"
     )
     env = _environment(tmp_path)
-    runs = [
-        json.loads(
-            subprocess.run(
-                [sys.executable, "-c", probe],
-                env=env,
-                cwd=ROOT,
-                capture_output=True,
-                text=True,
-                timeout=120,
-                check=True,
-            ).stdout
-        )
-        for _ in range(2)
-    ]
+    runs = [_probe(env, probe) for _ in range(2)]
     assert runs[0][0] == runs[1][0] == 0
     assert "jsonschema_rs" in runs[0][1] and "tomllib" in runs[0][1]  # the first run's work
     assert runs[1][1] == []
@@ -297,3 +285,20 @@ def test_a_table_past_its_bound_keeps_what_the_run_used(
     runcache.save()
     assert not cache.unsaved
     assert runcache._load(cache.path)["toml"] == {"old 3": b"x", "new": b"y"}
+
+
+def test_a_verdict_key_names_the_value_the_schema_and_the_validator(
+    cache: runcache.MethodExec, tmp_path: Path
+) -> None:
+    schema = tmp_path / "schema.json"
+    schema.write_text("{}", encoding="utf-8")
+    first = runcache.verdict_key("jsonschema_rs", schema, {"a": 1, "b": [1.0, True]})
+    assert first is not None
+    assert first == runcache.verdict_key("jsonschema_rs", schema, {"b": [1.0, True], "a": 1})
+    assert first != runcache.verdict_key("jsonschema_rs", schema, {"a": 1, "b": [1, True]})
+    assert first != runcache.verdict_key("jsonschema_rs", schema, {"a": 1, "b": [1.0, 1]})
+    schema.write_text('{"type": "object"}', encoding="utf-8")  # the schema was edited
+    assert first != runcache.verdict_key("jsonschema_rs", schema, {"a": 1, "b": [1.0, True]})
+    assert runcache.verdict_key("no_such_validator_module", schema, {}) is None
+    assert runcache.verdict_key("jsonschema_rs", tmp_path / "missing.json", {}) is None
+    assert runcache.verdict_key("jsonschema_rs", schema, {"when": object()}) is None

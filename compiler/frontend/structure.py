@@ -221,8 +221,8 @@ def owner_of(document: Any, pointer: str) -> str:
 
 def _validate(value: Any, size: int) -> tuple[list[Diagnostic], set[str]]:
     # A small document is first put to the schema compiled as Python (schema_codegen.py):
-    # a valid one then never loads jsonschema_rs. Its "no" is not trusted to be the
-    # schema's: the compiled validator judges, and explains.
+    # a valid one then never loads jsonschema_rs. Its "no" is not taken: jsonschema_rs
+    # judges that document, and explains it.
     if size <= FAST_PATH_CHARACTERS:
         from compiler.frontend import _mission_schema
 
