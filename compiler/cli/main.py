@@ -1060,9 +1060,11 @@ def _run_parser(given: list[str], verb: str | None) -> int:
     )
     verbose = "-v" in given or "--verbose" in given
     try:
-        from compiler.cli.targets import join_negative_values
+        if verb is not None:  # --origin belongs to a verb; --help must not load its module
+            from compiler.cli.targets import join_negative_values
 
-        args = parser.parse_args(join_negative_values(given))
+            given = join_negative_values(given)
+        args = parser.parse_args(given)
         if args.verb is None:
             parser.print_help(sys.stderr)
             return EXIT_USAGE
