@@ -19,7 +19,7 @@ A hit is what the work returns for that input: code is what ``compile`` gives fo
 text, and the file is discarded whole when another interpreter (a different
 ``sys.version``, whose ``tomllib`` may differ) wrote it; a verdict's key names the
 schema's and the validator's files as Python's bytecode cache names a source (path, size,
-modification time). The file lies where Python keeps auvc's bytecode (beside
+modification time). The file lies where Python keeps auvc's bytecode (in
 ``compiler/__pycache__``, or under ``PYTHONPYCACHEPREFIX``), is trusted as that bytecode
 is, and is written only when Python writes bytecode (not under ``PYTHONDONTWRITEBYTECODE``
 or ``-B``). A missing, unreadable or corrupt file is a miss, never an error; ``save``
