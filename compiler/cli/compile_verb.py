@@ -14,8 +14,8 @@ may be the mission file), in any ``--format`` lint knows. Exit codes as lint: 0 
 what the format can carry.
 
 This module holds argument declarations and the glue between the compile driver and the
-terminal; it imports only the standard library at the top (start-up cost) and must not
-contain compile logic or rendering of its own.
+terminal; it imports only the standard library and the exit codes of ``compiler.cli.main``
+at the top (start-up cost) and must not contain compile logic or rendering of its own.
 """
 
 from __future__ import annotations
@@ -25,12 +25,10 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from compiler.cli.main import EXIT_FINDINGS, EXIT_OK, EXIT_USAGE
+
 if TYPE_CHECKING:
     from compiler.compile import CompileResult
-
-EXIT_OK = 0
-EXIT_FINDINGS = 1
-EXIT_USAGE = 2
 
 
 def add_compile_arguments(parser: argparse.ArgumentParser) -> None:

@@ -18,9 +18,7 @@ import argparse
 import sys
 from pathlib import Path
 
-EXIT_OK = 0
-EXIT_FINDINGS = 1
-EXIT_USAGE = 2
+from compiler.cli.main import EXIT_FINDINGS, EXIT_OK, EXIT_USAGE
 
 
 def add_import(parser: argparse.ArgumentParser) -> None:

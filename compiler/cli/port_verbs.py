@@ -34,6 +34,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TextIO
 
+from compiler.cli.main import EXIT_FINDINGS, EXIT_OK, EXIT_USAGE
 from compiler.fileio import read_regular
 
 if TYPE_CHECKING:
@@ -43,9 +44,6 @@ if TYPE_CHECKING:
     from compiler.port import PortResult
     from compiler.profiles import VehicleProfile
 
-EXIT_OK = 0
-EXIT_FINDINGS = 1
-EXIT_USAGE = 2
 STDOUT = "-"
 
 

@@ -10,8 +10,9 @@ the map; the findings also go to standard error, and the exit code is lint's: 0 
 errors (nothing written). The file is written atomically: a failed render leaves no
 partial file and never touches the input.
 
-This module holds argument declarations and glue; it imports only the standard library at
-the top (start-up cost) and must not contain drawing of its own (``compiler.preview``).
+This module holds argument declarations and glue; it imports only the standard library and
+the exit codes of ``compiler.cli.main`` at the top (start-up cost) and must not contain
+drawing of its own (``compiler.preview``).
 """
 
 from __future__ import annotations
@@ -22,13 +23,12 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from compiler.cli.main import EXIT_FINDINGS, EXIT_OK, EXIT_USAGE
+
 if TYPE_CHECKING:
     from compiler.compile import CompileResult
     from compiler.preview.data import TargetRequest
 
-EXIT_OK = 0
-EXIT_FINDINGS = 1
-EXIT_USAGE = 2
 FORMATS = ("html", "png")
 DEFAULT_DPI = 200
 
