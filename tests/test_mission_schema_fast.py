@@ -22,50 +22,26 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from compiler.frontend import _mission_schema, schema_codegen
-from compiler.frontend.structure import load_schema, schema_validator
+from compiler.frontend.structure import load_schema
 from tests.fuzz.campaign import seeds
 from tests.fuzz.mutate import mutant
-from tests.fuzz.oracle import finite
+from tests.fuzz.oracle import finite, schema_disagreement
 
 ROOT = Path(__file__).resolve().parents[1]
 SHARED = ROOT.parent / "shared"
 
 
-def _finite(value: Any) -> bool:
-    """No inf or NaN inside: the numbers check stops such a file before the schema is
-    asked (AUV031/AUV200), and the two readers differ on it (Python's float is a number,
-    jsonschema_rs's JSON has no infinity)."""
-    return finite(value)
-
-
-def _rs_verdict(value: Any) -> bool:
-    try:
-        return bool(schema_validator().is_valid(value))
-    except UnicodeEncodeError:  # a lone surrogate: structure.py asks again with U+FFFD
-        from compiler.frontend.structure import _without_lone_surrogates
-
-        return bool(schema_validator().is_valid(_without_lone_surrogates(value)))
-
-
-def _disagreement(value: Any) -> str | None:
-    try:
-        fast = _mission_schema.is_valid(value)
-    except RecursionError:  # structure.py then asks jsonschema_rs alone
-        return None
-    judge = _rs_verdict(value)
-    if fast == judge:
-        return None
-    return f"generated code says {fast}, jsonschema_rs says {judge}"
-
-
 def _documents(paths: list[Path]) -> list[tuple[str, Any]]:
+    """The JSON files among ``paths`` with no inf or NaN inside: the numbers check stops
+    such a file before the schema is asked (AUV031/AUV200), and the two readers differ on
+    it (Python's float is a number, jsonschema_rs's JSON has no infinity)."""
     found = []
     for path in paths:
         try:
             value = json.loads(path.read_bytes())
         except (ValueError, UnicodeDecodeError, RecursionError):
             continue
-        if _finite(value):
+        if finite(value):
             found.append((str(path), value))
     return found
 
@@ -119,7 +95,7 @@ def test_the_verdicts_agree_on_every_file_of_the_repository() -> None:
     assert len(documents) > 100
     valid = sum(_mission_schema.is_valid(v) for _, v in documents)
     assert 0 < valid < len(documents)  # both verdicts occur
-    wrong = [(name, d) for name, v in documents if (d := _disagreement(v)) is not None]
+    wrong = [(name, d) for name, v in documents if (d := schema_disagreement(v)) is not None]
     assert wrong == []
 
 
@@ -128,7 +104,7 @@ def test_the_verdicts_agree_on_the_conformance_suites_and_the_corpus() -> None:
     paths = [p for p in sorted(SHARED.rglob("*")) if p.suffix in (".json", ".geojson")]
     documents = _documents([p for p in paths if p.is_file() and p.stat().st_size < 1_000_000])
     assert len(documents) > 100
-    wrong = [(name, d) for name, v in documents if (d := _disagreement(v)) is not None]
+    wrong = [(name, d) for name, v in documents if (d := schema_disagreement(v)) is not None]
     assert wrong == []
 
 
@@ -142,10 +118,10 @@ def test_the_verdicts_agree_on_seeded_mutants_of_the_examples() -> None:
             value = json.loads(data)
         except (ValueError, UnicodeDecodeError, RecursionError):
             continue
-        if not _finite(value):
+        if not finite(value):
             continue
         compared += 1
-        if (problem := _disagreement(value)) is not None:
+        if (problem := schema_disagreement(value)) is not None:
             wrong.append((i, problem))
     assert compared > 1000
     assert wrong == []
@@ -197,4 +173,4 @@ def _missions(draw: st.DrawFn) -> dict[str, Any]:
 @settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(_missions())
 def test_the_verdicts_agree_on_documents_from_the_vocabulary(document: dict[str, Any]) -> None:
-    assert _disagreement(document) is None
+    assert schema_disagreement(document) is None

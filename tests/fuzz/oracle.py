@@ -161,23 +161,32 @@ def check(
 
 
 def _schema_verdicts(data: bytes) -> list[Failure]:
+    try:
+        value = json.loads(data)
+    except (ValueError, UnicodeDecodeError, RecursionError):
+        return []  # not JSON: the syntax check stops the file first
+    if not finite(value):
+        return []  # the numbers check stops the file first (AUV031, AUV200)
+    problem = schema_disagreement(value)
+    return [] if problem is None else [Failure(("schema",), problem)]
+
+
+def schema_disagreement(value: object) -> str | None:
+    """How the generated schema code and jsonschema_rs differ on ``value``, or None."""
     from compiler.frontend import _mission_schema
     from compiler.frontend.structure import _without_lone_surrogates, schema_validator
 
     try:
-        value = json.loads(data)
         fast = _mission_schema.is_valid(value)
-    except (ValueError, UnicodeDecodeError, RecursionError):
-        return []  # not JSON, or too deep for the fast path: jsonschema_rs alone judges
-    if not finite(value):
-        return []  # the numbers check stops the file first (AUV031, AUV200)
+    except RecursionError:  # too deep for the fast path: jsonschema_rs alone judges
+        return None
     try:
         judge = schema_validator().is_valid(value)
-    except UnicodeEncodeError:
+    except UnicodeEncodeError:  # a lone surrogate: structure.py asks again with U+FFFD
         judge = schema_validator().is_valid(_without_lone_surrogates(value))
     if fast == judge:
-        return []
-    return [Failure(("schema",), f"generated schema code says {fast}, jsonschema_rs {judge}")]
+        return None
+    return f"generated schema code says {fast}, jsonschema_rs says {judge}"
 
 
 def finite(value: object) -> bool:
